@@ -1,0 +1,35 @@
+"""Error kinds of kitcomp. Each says where (file, line or IRI) and what is wrong.
+
+Library code raises these; only the command line turns them into one line and exit status 2.
+"""
+
+from __future__ import annotations
+
+
+class KitcompError(Exception):
+    """Base of every error kitcomp reports to a user."""
+
+    def __init__(self, what: str, where: str | None = None) -> None:
+        self.what = what
+        self.where = where
+        super().__init__(self.message())
+
+    def message(self) -> str:
+        """The one-line form: `where: what`."""
+        return f"{self.where}: {self.what}" if self.where else self.what
+
+
+class LoadError(KitcompError):
+    """A file cannot be read or parsed (missing, unreadable, not well-formed, unknown syntax)."""
+
+
+class ModelError(KitcompError):
+    """The files parse but break the Kitting/SOAP rules (occurrences, types, unknown names)."""
+
+
+class EmitError(KitcompError):
+    """PDDL cannot be written (for example the output folder cannot be created)."""
+
+
+class PlanningError(KitcompError):
+    """The planner cannot be run or failed."""

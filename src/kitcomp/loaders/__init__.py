@@ -1,0 +1,85 @@
+"""Loaders: files in any supported syntax → the typed model. Nothing parsed leaks out."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+from kitcomp.errors import LoadError
+from kitcomp.loaders import vocab as v
+from kitcomp.loaders.actions import read_domain
+from kitcomp.loaders.graph import Graph, Lit, merge
+from kitcomp.loaders.instances import read_problem
+from kitcomp.loaders.registry import read_graph
+from kitcomp.loaders.schema import read_schema
+from kitcomp.model import Compiled
+from kitcomp.resources import default_ontologies
+
+__all__ = ["find_cell_files", "load_cell", "read_graph"]
+
+INSTANCE_SUFFIXES = (".owl", ".rdf", ".owx", ".ofn", ".ttl", ".nt")
+DEFAULT_DOMAIN = "kitting-domain"
+DEFAULT_PROBLEM = "kitting-problem"
+
+
+def find_cell_files(cell: Path) -> tuple[Path, Path]:
+    """The init and goal files of a cell folder (init.* and goal.*)."""
+    if not cell.is_dir():
+        raise LoadError("not a folder (a cell folder holds init.* and goal.*)", str(cell))
+    return _one_named(cell, "init"), _one_named(cell, "goal")
+
+
+def _one_named(cell: Path, stem: str) -> Path:
+    found = sorted(p for p in cell.iterdir() if p.stem == stem and p.suffix in INSTANCE_SUFFIXES)
+    if not found:
+        raise LoadError(f"no {stem} file ({stem}.owl, {stem}.ttl, ...) in this folder", str(cell))
+    if len(found) > 1:
+        names = ", ".join(p.name for p in found)
+        raise LoadError(f"more than one {stem} file ({names}); name one with --{stem}", str(cell))
+    return found[0]
+
+
+def load_cell(
+    cell: str | Path | None,
+    ontologies: Sequence[str | Path],
+    init: str | Path | None,
+    goal: str | Path | None,
+) -> Compiled:
+    """Read the ontologies and the init and goal files of a cell into a domain and a problem."""
+    init_path, goal_path = _instance_paths(cell, init, goal)
+    onto_paths = [Path(p) for p in ontologies] or default_ontologies()
+    onto_graphs = [read_graph(p, f"o{i}.") for i, p in enumerate(onto_paths)]
+    schema_graph = merge(onto_graphs, ", ".join(str(p) for p in onto_paths))
+    schema = read_schema(schema_graph)
+    domain = read_domain(schema, _label(onto_graphs, DEFAULT_DOMAIN, v.ACTION))
+    init_graph = read_graph(init_path, "i.")
+    goal_graph = read_graph(goal_path, "g.")
+    problem = read_problem(schema, domain, init_graph, goal_graph,
+                           _label([init_graph], DEFAULT_PROBLEM, None))
+    return Compiled(domain, problem)
+
+
+def _instance_paths(
+    cell: str | Path | None, init: str | Path | None, goal: str | Path | None
+) -> tuple[Path, Path]:
+    found_init, found_goal = (None, None)
+    if cell is not None:
+        found_init, found_goal = find_cell_files(Path(cell))
+    init_path = Path(init) if init is not None else found_init
+    goal_path = Path(goal) if goal is not None else found_goal
+    if init_path is None or goal_path is None:
+        missing = "init" if init_path is None else "goal"
+        raise LoadError(f"no {missing} file: give a cell folder or --{missing} FILE")
+    return init_path, goal_path
+
+
+def _label(graphs: list[Graph], default: str, holding: str | None) -> str:
+    """The rdfs:label of the ontology in the graph that holds individuals of `holding`."""
+    for graph in graphs:
+        if holding is not None and not graph.instances(holding):
+            continue
+        for onto in graph.instances(v.OWL_ONTOLOGY):
+            for label in graph.objects(onto, v.LABEL):
+                if isinstance(label, Lit) and str(label.value).strip():
+                    return str(label.value).strip()
+    return default

@@ -1,0 +1,59 @@
+"""OWL functional syntax and OWL/XML to RDF/XML, with py-horned-owl (a complete OWL 2 parser)."""
+
+from __future__ import annotations
+
+import re
+from typing import Literal
+
+from kitcomp.errors import LoadError
+
+_HORNED: dict[str, Literal["ofn", "owx"]] = {"ofn": "ofn", "owlxml": "owx"}
+_LABEL = {"ofn": "OWL functional syntax", "owlxml": "OWL/XML"}
+
+
+def to_rdfxml(data: bytes, syntax: str, source: str) -> bytes:
+    """The same ontology as RDF/XML text."""
+    import pyhornedowl
+
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise LoadError(f"not UTF-8 text (byte {e.start})", source) from None
+    if syntax == "owlxml":
+        _check_prefixes(data, source)
+    try:
+        onto = pyhornedowl.open_ontology_from_string(text, _HORNED[syntax])
+        return onto.save_to_string("owl").encode("utf-8")
+    except Exception as e:  # the parser raises ValueError or its own error kinds
+        raise LoadError(_message(str(e), data, syntax), source) from None
+
+
+def _message(text: str, data: bytes, syntax: str) -> str:
+    """`line N: not valid ...: reason`, the line found from the parser's byte span."""
+    text = " ".join(text.split())
+    span = re.search(r"ByteSpan\((\d+)\.\.", text)
+    reason = re.search(r'Error\("([^"]*)"', text)
+    detail = reason.group(1) if reason else text.removeprefix("Failed to open ontology: ")[:300]
+    line = data[: int(span.group(1))].count(b"\n") + 1 if span else 0
+    where = f"line {line}: " if line else ""
+    return f"{where}not valid {_LABEL[syntax]}: {detail}"
+
+
+_PREFIX_DECL = re.compile(rb"<(?:owl:)?Prefix\b[^>]*\bname=[\"']([^\"']*)[\"']")
+_PREFIX_USE = re.compile(
+    rb"abbreviatedIRI=[\"']([^\"':]*):|<(?:owl:)?AbbreviatedIRI>\s*([^\s<:]*):"
+)
+
+
+def _check_prefixes(data: bytes, source: str) -> None:
+    """OWL/XML: every abbreviated IRI must use a declared Prefix (the parser would keep it raw)."""
+    declared = set(_PREFIX_DECL.findall(data))
+    for use in _PREFIX_USE.finditer(data):
+        prefix = use.group(1) if use.group(1) is not None else use.group(2)
+        if prefix not in declared:
+            line = data[: use.start()].count(b"\n") + 1
+            raise LoadError(
+                f"line {line}: not valid OWL/XML: undefined prefix "
+                f"'{prefix.decode(errors='replace')}:'",
+                source,
+            )

@@ -1,0 +1,122 @@
+"""Init and goal instance files read into the problem model (seed section 4.3.2)."""
+
+from __future__ import annotations
+
+from kitcomp.errors import ModelError
+from kitcomp.loaders import occurrences as occ
+from kitcomp.loaders import vocab as v
+from kitcomp.loaders.graph import Graph, is_blank, local_name
+from kitcomp.loaders.schema import Schema
+from kitcomp.model import (
+    Atom,
+    Comparison,
+    Domain,
+    FunctionTerm,
+    KittingObject,
+    Literal,
+    Problem,
+)
+from kitcomp.model.soap import condition_key
+
+_PREDICATE_PROPS = {v.PREDICATE_TARGET, v.PREDICATE_REFERENCE}
+_FUNCTION_PROPS = {v.FUNCTION_TARGET, v.FUNCTION_REFERENCE, v.FUNCTION_VALUE}
+_INIT_ROLE = "an object of the cell declared in the init file"
+
+
+def read_problem(schema: Schema, domain: Domain, init: Graph, goal: Graph, name: str) -> Problem:
+    """Objects, facts and values from `init`; conditions from `goal`."""
+    table = _individuals(schema, init)
+    objects = _objects(schema, domain, init, table)
+    atoms, values = _init_facts(schema, init, table)
+    conditions = _goal(schema, goal, table)
+    if not conditions:
+        raise ModelError("goal file has no predicate or FunctionBool; nothing to achieve",
+                         goal.source)
+    return Problem(
+        name=name,
+        domain_name=domain.name,
+        objects=tuple(sorted(objects, key=lambda o: o.name)),
+        init=tuple(sorted(set(atoms))),
+        values=tuple(sorted(values.items())),
+        goal=tuple(sorted(set(conditions), key=condition_key)),
+    )
+
+
+def _most_specific(schema: Schema, graph: Graph, iri: str, classes: list[str]) -> str:
+    deepest = max(classes, key=lambda c: len(schema.ancestors(c)))
+    for c in classes:
+        if not schema.is_subclass(deepest, c):
+            shown = ", ".join(sorted(local_name(x) for x in classes))
+            raise ModelError(f"belongs to unrelated Kitting classes ({shown}); one class needed",
+                             occ.where(graph, iri))
+    return deepest
+
+
+def _individuals(schema: Schema, graph: Graph) -> dict[str, occ.Binding]:
+    """Every individual of a Kitting class in `graph`, with its name and class."""
+    table: dict[str, occ.Binding] = {}
+    names: dict[str, str] = {}
+    for iri in graph.iter_subjects():
+        if is_blank(iri):
+            continue
+        classes = [t for t in graph.types(iri) if t in schema.kitting]
+        if not classes:
+            continue
+        name = local_name(iri)
+        if name in names:
+            raise ModelError(f"two objects are named {name}: <{names[name]}> and <{iri}>",
+                             graph.source)
+        names[name] = iri
+        table[iri] = occ.Binding(name, _most_specific(schema, graph, iri, classes))
+    return table
+
+
+def _objects(
+    schema: Schema, domain: Domain, graph: Graph, table: dict[str, occ.Binding]
+) -> list[KittingObject]:
+    """The individuals whose class is a domain type or below one, typed by that domain type."""
+    domain_types = {t.iri for t in domain.types}
+    found = []
+    for iri, binding in table.items():
+        pddl_type = next((a for a in schema.ancestors(binding.type_iri) if a in domain_types), None)
+        if pddl_type is not None:
+            found.append(KittingObject(binding.name, local_name(pddl_type), iri))
+    return found
+
+
+def _is_kind(graph: Graph, iri: str, kinds: dict[str, object], props: set[str]) -> bool:
+    return bool(graph.predicates(iri) & props) or any(t in kinds for t in graph.types(iri))
+
+
+def _init_facts(
+    schema: Schema, graph: Graph, table: dict[str, occ.Binding]
+) -> tuple[list[Atom], dict[FunctionTerm, float]]:
+    atoms: list[Atom] = []
+    values: dict[FunctionTerm, float] = {}
+    for iri in graph.iter_subjects():
+        if _is_kind(graph, iri, schema.predicates, _PREDICATE_PROPS):  # type: ignore[arg-type]
+            atoms.append(occ.atom(schema, graph, iri, table, _INIT_ROLE))
+        elif _is_kind(graph, iri, schema.functions, _FUNCTION_PROPS):  # type: ignore[arg-type]
+            term = occ.term(schema, graph, iri, table, _INIT_ROLE)
+            value = occ.number(graph, iri, v.FUNCTION_VALUE, "hasFunction_Value")
+            if term in values and values[term] != value:
+                raise ModelError(
+                    f"two initial values for ({term.function} {' '.join(term.args)}): "
+                    f"{values[term]:g} and {value:g}",
+                    occ.where(graph, iri),
+                )
+            values[term] = value
+    return atoms, values
+
+
+def _goal(
+    schema: Schema, graph: Graph, table: dict[str, occ.Binding]
+) -> list[Literal | Comparison]:
+    role = "an object declared in the init file"
+    found: list[Literal | Comparison] = []
+    for iri in graph.iter_subjects():
+        if v.FUNCTION_BOOL in graph.types(iri):
+            found.append(occ.comparison(schema, graph, iri, table, role))
+        elif _is_kind(graph, iri, schema.predicates, _PREDICATE_PROPS):  # type: ignore[arg-type]
+            found.append(Literal(occ.atom(schema, graph, iri, table, role), True))
+    return found

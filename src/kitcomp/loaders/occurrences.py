@@ -1,0 +1,143 @@
+"""Predicate and function occurrences: individuals of a kind, pointing at their arguments.
+
+The same reading serves actions (arguments are the action's parameters) and init/goal files
+(arguments are the cell's objects); only the table of what an argument may be differs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from kitcomp.errors import ModelError
+from kitcomp.loaders import vocab as v
+from kitcomp.loaders.graph import Graph, Lit, local_name
+from kitcomp.loaders.schema import Kind, Schema
+from kitcomp.model import MAX_PREDICATE_ARITY, Atom, Comparison, FunctionTerm
+
+
+@dataclass(frozen=True)
+class Binding:
+    """What an argument IRI may stand for: its name in the model and its class IRI."""
+
+    name: str
+    type_iri: str
+
+
+def where(graph: Graph, iri: str) -> str:
+    """`file: <iri>`, for error messages."""
+    return f"{graph.source}: <{iri}>"
+
+
+def _kind_of(graph: Graph, iri: str, kinds: dict[str, Kind], what: str) -> Kind:
+    found = sorted({t for t in graph.types(iri) if t in kinds})
+    if len(found) == 1:
+        return kinds[found[0]]
+    if found:
+        names = ", ".join(local_name(k) for k in found)
+        raise ModelError(f"is an occurrence of {len(found)} {what}s ({names}); one needed",
+                         where(graph, iri))
+    typed = sorted(t for t in graph.types(iri) if t != v.NAMED_INDIVIDUAL)
+    named = ", ".join(f"<{t}>" for t in typed) or "no class"
+    raise ModelError(f"is used as a {what} but its class ({named}) is not a declared {what}",
+                     where(graph, iri))
+
+
+def _args(graph: Graph, iri: str, kind: Kind, target: str, reference: str, what: str) -> list[str]:
+    targets = [str(t) for t in graph.objects(iri, target)]
+    references = [str(r) for r in graph.objects(iri, reference)]
+    count = len(targets) + len(references)
+    if what == "predicate" and count > MAX_PREDICATE_ARITY:
+        raise ModelError(
+            f"predicate {kind.name} is given {count} parameters; a SOAP predicate has at most 2",
+            where(graph, iri),
+        )
+    if len(targets) > 1 or len(references) > 1:
+        raise ModelError(
+            f"{what} {kind.name} is given {len(targets)} target and {len(references)} reference "
+            "parameters; at most one of each",
+            where(graph, iri),
+        )
+    args = targets + references
+    if len(args) != len(kind.param_types):
+        raise ModelError(
+            f"{what} {kind.name} takes {len(kind.param_types)} parameter(s), "
+            f"this occurrence gives {len(args)}",
+            where(graph, iri),
+        )
+    return args
+
+
+def _bind(
+    schema: Schema, graph: Graph, iri: str, kind: Kind, args: list[str],
+    table: dict[str, Binding], role: str,
+) -> tuple[str, ...]:
+    names = []
+    for position, (arg, wanted) in enumerate(zip(args, kind.param_types, strict=True), start=1):
+        binding = table.get(arg)
+        if binding is None:
+            raise ModelError(f"{kind.name} parameter {position} <{arg}> is not {role}",
+                             where(graph, iri))
+        if not schema.is_subclass(binding.type_iri, wanted):
+            raise ModelError(
+                f"{kind.name} parameter {position} {binding.name} is a "
+                f"{local_name(binding.type_iri)}, not a {local_name(wanted)}",
+                where(graph, iri),
+            )
+        names.append(binding.name)
+    return tuple(names)
+
+
+def atom(schema: Schema, graph: Graph, iri: str, table: dict[str, Binding], role: str) -> Atom:
+    """The predicate occurrence `iri` as an atom over the names in `table`."""
+    kind = _kind_of(graph, iri, schema.predicates, "predicate")
+    args = _args(graph, iri, kind, v.PREDICATE_TARGET, v.PREDICATE_REFERENCE, "predicate")
+    return Atom(kind.name, _bind(schema, graph, iri, kind, args, table, role))
+
+
+def term(
+    schema: Schema, graph: Graph, iri: str, table: dict[str, Binding], role: str
+) -> FunctionTerm:
+    """The function occurrence `iri` as a term over the names in `table`."""
+    kind = _kind_of(graph, iri, schema.functions, "function")
+    args = _args(graph, iri, kind, v.FUNCTION_TARGET, v.FUNCTION_REFERENCE, "function")
+    return FunctionTerm(kind.name, _bind(schema, graph, iri, kind, args, table, role))
+
+
+def comparison(
+    schema: Schema, graph: Graph, iri: str, table: dict[str, Binding], role: str
+) -> Comparison:
+    """The FunctionBool `iri`: a comparator and two function occurrences."""
+    comparator = one_literal(graph, iri, v.BOOL_COMPARATOR, "hasFunctionBool_Comparator")
+    sides = []
+    for prop, label in ((v.BOOL_LEFT, "LeftFunction"), (v.BOOL_RIGHT, "RightFunction")):
+        found = [str(o) for o in graph.objects(iri, prop)]
+        if len(found) != 1:
+            raise ModelError(
+                f"FunctionBool has {len(found)} hasFunctionBool_{label}; exactly 1 needed "
+                "(a FunctionBool compares two Functions)",
+                where(graph, iri),
+            )
+        sides.append(term(schema, graph, found[0], table, role))
+    try:
+        return Comparison(str(comparator), sides[0], sides[1])
+    except ValueError as e:
+        raise ModelError(f"{e}; use one of < <= = >= >", where(graph, iri)) from None
+
+
+def one_literal(graph: Graph, iri: str, prop: str, label: str) -> str | int | float | bool:
+    """The single literal value of `prop` on `iri`."""
+    values = [o for o in graph.objects(iri, prop) if isinstance(o, Lit)]
+    if len(values) != 1:
+        raise ModelError(f"has {len(values)} {label} values; exactly 1 needed", where(graph, iri))
+    return values[0].value
+
+
+def number(graph: Graph, iri: str, prop: str, label: str) -> float:
+    """The single numeric value of `prop` on `iri`."""
+    value = one_literal(graph, iri, prop, label)
+    if isinstance(value, bool):
+        raise ModelError(f"{label} must be a number, not {value}", where(graph, iri))
+    try:
+        return float(value)
+    except ValueError:
+        raise ModelError(f"{label} must be a number, not {value!r}", where(graph, iri)) from None

@@ -1,0 +1,102 @@
+"""RDF/XML and N-Triples parsing with owlready2's compiled parser, the fastest here.
+
+The parser hands over batches of plain-string triples; they go straight into our Graph, without
+owlready2's SQLite quadstore. Where the compiled module is missing, owlready2's pure-Python RDF/XML
+parser is used the same way.
+"""
+
+from __future__ import annotations
+
+import io
+import re
+from collections.abc import Callable
+from typing import Any
+
+from kitcomp.errors import LoadError
+from kitcomp.loaders.graph import Lit, Term, Triple
+
+_LABEL = {"rdfxml": "RDF/XML", "ntriples": "N-Triples"}
+_BATCH = 100_000
+
+
+class _Collector:
+    """Stands in for owlready2's import queue: keeps every batch of triples."""
+
+    def __init__(self) -> None:
+        self.objs: list[tuple[str, str, str]] = []
+        self.datas: list[tuple[str, str, Any, Any]] = []
+
+    def put(self, item: tuple[str, Any]) -> None:
+        kind, batch = item
+        if kind == "objs":
+            self.objs.extend(batch)
+        elif kind == "datas":
+            self.datas.extend(batch)
+        elif kind == "error":
+            raise ValueError(" ".join(str(a) for a in batch))
+
+
+def _parser(syntax: str) -> Callable[[Any, _Collector], None]:
+    try:
+        import owlready2_optimized as fast
+    except ImportError:
+        fast = None
+    if fast is not None:
+        function = fast.parse_rdfxml if syntax == "rdfxml" else fast.parse_ntriples
+        return lambda f, sink: function(f, sink, "", _BATCH)
+    if syntax != "rdfxml":
+        raise LoadError("N-Triples needs owlready2's compiled parser; use RDF/XML or Turtle")
+    from owlready2 import rdfxml_2_ntriples
+
+    def pure(f: Any, sink: _Collector) -> None:
+        rdfxml_2_ntriples.parse(
+            f, lambda *t: sink.objs.append(t), lambda *t: sink.datas.append(t), None, None, ""
+        )
+
+    return pure
+
+
+def parse(data: bytes, syntax: str, source: str, blank_prefix: str) -> list[Triple]:
+    """The triples of `data` (RDF/XML or N-Triples); imports are not followed."""
+    import owlready2
+
+    sink = _Collector()
+    try:
+        _parser(syntax)(io.BytesIO(data), sink)
+    except owlready2.OwlReadyOntologyParsingError as e:
+        raise LoadError(_message(e, syntax), source) from None
+    except (ValueError, UnicodeDecodeError, IndexError) as e:
+        if syntax == "ntriples":
+            from kitcomp.loaders.turtle import explain_ntriples
+
+            raise LoadError(explain_ntriples(data) or f"not valid N-Triples ({_detail(e)})",
+                            source) from None
+        raise LoadError(f"not valid {_LABEL[syntax]} ({_detail(e)})", source) from None
+    return _triples(sink, blank_prefix)
+
+
+def _detail(error: BaseException) -> str:
+    return " ".join(str(error).split()) or type(error).__name__
+
+
+def _message(error: BaseException, syntax: str) -> str:
+    text = _detail(error)
+    line = re.search(r"line (\d+)(, column (\d+))?", text)
+    cause = error.__cause__ or error.__context__
+    reason = ""
+    if cause is not None:
+        reason = re.sub(r":?\s*line \d+, column \d+$", "", _detail(cause))
+        reason = ": " + reason.replace("unbound prefix", "undefined (unbound) namespace prefix")
+    where = f"line {line.group(1)}: " if line else ""
+    return f"{where}not valid {_LABEL[syntax]}{reason}"
+
+
+def _triples(sink: _Collector, blank_prefix: str) -> list[Triple]:
+    def node(term: str) -> str:
+        return f"_:{blank_prefix}{term[2:]}" if term.startswith("_:") else term
+
+    triples: list[Triple] = [(node(s), p, node(o)) for s, p, o in sink.objs]
+    for s, p, o, d in sink.datas:
+        value: Term = Lit(o, d if isinstance(d, str) else "")
+        triples.append((node(s), p, value))
+    return triples

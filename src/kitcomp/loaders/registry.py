@@ -1,0 +1,44 @@
+"""From a file to a Graph: syntax detection, then the parser for that syntax, imported lazily.
+
+RDF/XML and N-Triples go straight to owlready2's compiled parser. The rarer syntaxes are first
+turned into one of those by the library that reads them best: Turtle by rdflib, OWL functional
+syntax and OWL/XML by py-horned-owl (owlready2's own OWL/XML reader drops negative property
+assertions, which SOAP effects need).
+"""
+
+from __future__ import annotations
+
+import importlib
+from pathlib import Path
+
+from kitcomp.loaders.graph import Graph
+from kitcomp.loaders.sniff import check_xml_safety, detect, read_bytes
+
+# syntax -> (module, function, syntax it produces); absent: parsed as it is.
+_CONVERTERS: dict[str, tuple[str, str, str]] = {
+    "turtle": ("kitcomp.loaders.turtle", "to_ntriples", "ntriples"),
+    "ofn": ("kitcomp.loaders.horned", "to_rdfxml", "rdfxml"),
+    "owlxml": ("kitcomp.loaders.horned", "to_rdfxml", "rdfxml"),
+}
+
+
+def read_graph(path: Path, blank_prefix: str = "b") -> Graph:
+    """The triples of one ontology file in any supported syntax."""
+    data = read_bytes(path)
+    syntax = detect(data, path)
+    source = str(path)
+    if syntax in ("rdfxml", "owlxml"):
+        check_xml_safety(data, path)
+    if syntax in _CONVERTERS:
+        module, function, syntax_out = _CONVERTERS[syntax]
+        convert = getattr(importlib.import_module(module), function)
+        data = convert(data, source) if syntax == "turtle" else convert(data, syntax, source)
+        syntax = syntax_out
+    from kitcomp.loaders import owlready
+
+    return Graph(owlready.parse(data, syntax, source, blank_prefix), source)
+
+
+def syntax_of(path: Path) -> str:
+    """The syntax `read_graph` would parse `path` as."""
+    return detect(read_bytes(path), path)

@@ -1,0 +1,100 @@
+"""Reading a file safely and telling its syntax from its content."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from kitcomp.errors import LoadError
+
+#: Files larger than this are refused before being read (bytes).
+MAX_FILE_BYTES = 512 * 1024 * 1024
+
+SYNTAXES = ("rdfxml", "owlxml", "turtle", "ntriples", "ofn")
+
+_XML_COMMENT = re.compile(rb"<!--.*?-->", re.S)
+_XML_DECL = re.compile(rb"<\?.*?\?>", re.S)
+_DOCTYPE = re.compile(rb"<!DOCTYPE\s[^[>]*(\[(?P<subset>.*?)\])?\s*>", re.S)
+_ENTITY = re.compile(rb"<!ENTITY\s+(%\s+)?(?P<name>[^\s]+)\s+(?P<rest>.*?)>", re.S)
+_ROOT = re.compile(rb"<(?P<tag>[A-Za-z_][\w.:-]*)")
+
+
+def read_bytes(path: Path, limit: int = MAX_FILE_BYTES) -> bytes:
+    """The file's bytes; refused by size before reading when larger than `limit`."""
+    try:
+        size = path.stat().st_size
+    except FileNotFoundError:
+        raise LoadError("no such file", str(path)) from None
+    except OSError as e:
+        raise LoadError(f"cannot read: {e.strerror}", str(path)) from None
+    if path.is_dir():
+        raise LoadError("is a folder, not a file", str(path))
+    if size > limit:
+        raise LoadError(f"file is {size} bytes, over the limit of {limit}", str(path))
+    try:
+        return path.read_bytes()
+    except OSError as e:
+        raise LoadError(f"cannot read: {e.strerror}", str(path)) from None
+
+
+def detect(data: bytes, path: Path) -> str:
+    """One of SYNTAXES, from the content (and the suffix only to tell N-Triples from Turtle)."""
+    head = data[:65536].lstrip(b"\xef\xbb\xbf \t\r\n")
+    if not head:
+        raise LoadError("file is empty", str(path))
+    if head.startswith(b"<") and not head.startswith(b"<http"):
+        return _xml_syntax(head, path)
+    text = _strip_line_comments(head)
+    if re.match(rb"(Prefix|Ontology)\s*\(", text):
+        return "ofn"
+    return "ntriples" if path.suffix.lower() == ".nt" else "turtle"
+
+
+def _strip_line_comments(head: bytes) -> bytes:
+    lines = [ln for ln in head.splitlines() if not ln.lstrip().startswith((b"#", b"//"))]
+    return b"\n".join(lines).lstrip()
+
+
+def _xml_syntax(head: bytes, path: Path) -> str:
+    body = _XML_DECL.sub(b"", _XML_COMMENT.sub(b"", head))
+    body = _DOCTYPE.sub(b"", body)
+    match = _ROOT.search(body)
+    if not match:
+        raise LoadError("XML file without a root element", str(path))
+    tag = match.group("tag").rsplit(b":", 1)[-1]
+    if tag == b"RDF":
+        return "rdfxml"
+    if tag == b"Ontology":
+        return "owlxml"
+    raise LoadError(
+        f"XML root element <{match.group('tag').decode(errors='replace')}> is neither "
+        "rdf:RDF (RDF/XML) nor Ontology (OWL/XML)",
+        str(path),
+    )
+
+
+def check_xml_safety(data: bytes, path: Path) -> None:
+    """Refuse DTDs that load anything from outside, and entities that expand other entities.
+
+    Ontology editors declare plain entities for namespaces (`<!ENTITY owl "http://...#">`);
+    those are kept. External DTDs and entities (SYSTEM/PUBLIC) and entities whose text refers to
+    other entities (the shape of an expansion bomb) are refused before any parser sees the file.
+    """
+    head = data[:1048576]
+    doctype = _DOCTYPE.search(head)
+    if doctype is None:
+        if b"<!ENTITY" in head or b"<!DOCTYPE" in head:
+            raise LoadError("malformed or unsupported DOCTYPE declaration", str(path))
+        return
+    declaration = doctype.group(0)
+    before_subset = declaration.split(b"[", 1)[0]
+    if re.search(rb"\b(SYSTEM|PUBLIC)\b", before_subset):
+        raise LoadError("DOCTYPE refers to an external DTD; not allowed", str(path))
+    for entity in _ENTITY.finditer(doctype.group("subset") or b""):
+        name = entity.group("name").decode(errors="replace")
+        rest = entity.group("rest")
+        if entity.group(1) or re.match(rb"(SYSTEM|PUBLIC)\b", rest):
+            raise LoadError(f"entity '{name}' is external or a parameter entity; not allowed",
+                            str(path))
+        if b"&" in rest or b"%" in rest:
+            raise LoadError(f"entity '{name}' refers to other entities; not allowed", str(path))

@@ -1,0 +1,57 @@
+"""IRIs of the Kitting and SOAP vocabulary the loaders read (see docs/ontology.md)."""
+
+from __future__ import annotations
+
+from kitcomp.loaders.graph import OWL, RDFS
+
+KIT = "https://kitcomp.org/ontologies/kitting#"
+SOAP = "https://kitcomp.org/ontologies/soap#"
+
+SOLID_OBJECT = KIT + "SolidObject"
+DATA_THING = KIT + "DataThing"
+KITTING_ROOTS = (SOLID_OBJECT, DATA_THING)
+
+ACTION = SOAP + "Action"
+PARAMETER_LIST = SOAP + "ParameterList"
+PRECONDITION = SOAP + "Precondition"
+EFFECT = SOAP + "Effect"
+PREDICATE = SOAP + "Predicate"
+FUNCTION = SOAP + "Function"
+FUNCTION_BOOL = SOAP + "FunctionBool"
+#: The SOAP classes; they sit under DataThing (seed 4.2.1) but are not Kitting classes.
+SOAP_CLASSES = (ACTION, PARAMETER_LIST, PRECONDITION, EFFECT, PREDICATE, FUNCTION, FUNCTION_BOOL)
+
+HAS_PARAMETER_LIST = SOAP + "hasAction_ParameterList"
+HAS_PRECONDITION = SOAP + "hasAction_Precondition"
+HAS_EFFECT = SOAP + "hasAction_Effect"
+HAS_PARAMETER = SOAP + "hasParameterList_Parameter"
+PARAMETER_POSITION = SOAP + "hasParameter_Position"
+
+PRE_PREDICATE = SOAP + "hasPrecondition_Predicate"
+PRE_FUNCTION_BOOL = SOAP + "hasPrecondition_FunctionBool"
+EFFECT_PREDICATE = SOAP + "hasEffect_Predicate"
+EFFECT_FUNCTION = SOAP + "hasEffect_Function"
+
+PREDICATE_TARGET = SOAP + "hasPredicate_TargetParameter"
+PREDICATE_REFERENCE = SOAP + "hasPredicate_ReferenceParameter"
+FUNCTION_TARGET = SOAP + "hasFunction_TargetParameter"
+FUNCTION_REFERENCE = SOAP + "hasFunction_ReferenceParameter"
+FUNCTION_UPDATE = SOAP + "hasFunction_Update"
+FUNCTION_VALUE = SOAP + "hasFunction_Value"
+
+BOOL_COMPARATOR = SOAP + "hasFunctionBool_Comparator"
+BOOL_LEFT = SOAP + "hasFunctionBool_LeftFunction"
+BOOL_RIGHT = SOAP + "hasFunctionBool_RightFunction"
+
+SUBCLASS_OF = RDFS + "subClassOf"
+COMMENT = RDFS + "comment"
+LABEL = RDFS + "label"
+OWL_CLASS = OWL + "Class"
+OWL_ONTOLOGY = OWL + "Ontology"
+ON_PROPERTY = OWL + "onProperty"
+ALL_VALUES_FROM = OWL + "allValuesFrom"
+NAMED_INDIVIDUAL = OWL + "NamedIndividual"
+NEGATIVE_ASSERTION = OWL + "NegativePropertyAssertion"
+NPA_SOURCE = OWL + "sourceIndividual"
+NPA_PROPERTY = OWL + "assertionProperty"
+NPA_TARGET = OWL + "targetIndividual"

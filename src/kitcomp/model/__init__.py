@@ -1,0 +1,39 @@
+"""The typed model: frozen values, the only thing that crosses module borders."""
+
+from kitcomp.model.kitting import KittingClass, KittingObject
+from kitcomp.model.problem import Compiled, Problem
+from kitcomp.model.soap import (
+    MAX_PREDICATE_ARITY,
+    Action,
+    Atom,
+    Comparison,
+    Condition,
+    Domain,
+    EffectItem,
+    FunctionDef,
+    FunctionTerm,
+    Literal,
+    NumericEffect,
+    Parameter,
+    PredicateDef,
+)
+
+__all__ = [
+    "MAX_PREDICATE_ARITY",
+    "Action",
+    "Atom",
+    "Comparison",
+    "Compiled",
+    "Condition",
+    "Domain",
+    "EffectItem",
+    "FunctionDef",
+    "FunctionTerm",
+    "KittingClass",
+    "KittingObject",
+    "Literal",
+    "NumericEffect",
+    "Parameter",
+    "PredicateDef",
+    "Problem",
+]

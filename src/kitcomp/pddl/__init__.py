@@ -1,0 +1,1 @@
+"""PDDL output: names (a two-way map) and the writer."""

@@ -1,0 +1,211 @@
+"""The PDDL writer: one core writer per file kind to any text stream; thin wrappers around it.
+
+Every section is sorted, so the same model always gives byte-identical text.
+"""
+
+from __future__ import annotations
+
+import io
+from collections import defaultdict
+from collections.abc import Iterable
+from pathlib import Path
+from typing import TextIO
+
+from kitcomp.fileio import write_texts
+from kitcomp.model import (
+    Action,
+    Atom,
+    Compiled,
+    Condition,
+    Domain,
+    EffectItem,
+    FunctionTerm,
+    KittingClass,
+    Literal,
+    NumericEffect,
+    Problem,
+)
+from kitcomp.pddl.names import NameMap, Names
+
+OBJECTS_PER_LINE = 8
+
+
+def _number(value: float) -> str:
+    return str(int(value)) if float(value).is_integer() else repr(float(value))
+
+
+def _vars(types: Iterable[str]) -> list[str]:
+    """Variable names for a declaration: the type name in lower case, numbered when repeated."""
+    types = list(types)
+    base = [t.lower() for t in types]
+    repeated = {b for b in base if base.count(b) > 1}
+    count: dict[str, int] = defaultdict(int)
+    names = []
+    for b in base:
+        count[b] += 1
+        names.append(f"{b}{count[b]}" if b in repeated else b)
+    return names
+
+
+class _Writer:
+    """Text of terms and formulas, with the name maps of one model."""
+
+    def __init__(self, names: Names, variables: bool) -> None:
+        self.names = names
+        self.variables = variables
+
+    def arg(self, name: str) -> str:
+        return f"?{name}" if self.variables else self.names.objects.pddl(name)
+
+    def atom(self, atom: Atom) -> str:
+        parts = [self.names.predicates.pddl(atom.predicate), *map(self.arg, atom.args)]
+        return f"({' '.join(parts)})"
+
+    def literal(self, lit: Literal) -> str:
+        return self.atom(lit.atom) if lit.positive else f"(not {self.atom(lit.atom)})"
+
+    def term(self, term: FunctionTerm) -> str:
+        parts = [self.names.functions.pddl(term.function), *map(self.arg, term.args)]
+        return f"({' '.join(parts)})"
+
+    def condition(self, item: Condition) -> str:
+        if isinstance(item, Literal):
+            return self.literal(item)
+        return f"({item.comparator} {self.term(item.left)} {self.term(item.right)})"
+
+    def effect(self, item: EffectItem) -> str:
+        if isinstance(item, Literal):
+            return self.literal(item)
+        assert isinstance(item, NumericEffect)
+        return f"({item.update} {self.term(item.term)} {_number(item.value)})"
+
+
+def _conjunction(out: TextIO, items: list[str], indent: str) -> None:
+    if len(items) == 1:
+        out.write(f" {items[0]}")
+        return
+    out.write(" (and")
+    for item in items:
+        out.write(f"\n{indent}{item}")
+    out.write(")")
+
+
+def _comment(out: TextIO, text: str, indent: str) -> None:
+    if text:
+        out.write(f"{indent}; {text}\n")
+
+
+def _types_section(out: TextIO, types: tuple[KittingClass, ...], names: NameMap) -> None:
+    children: defaultdict[str, list[str]] = defaultdict(list)
+    for t in types:
+        children[t.parent or "object"].append(names.pddl(t.name))
+    out.write("  (:types\n")
+    for parent in sorted(children, key=lambda p: (p == "object", p)):
+        pddl_parent = parent if parent == "object" else names.pddl(parent)
+        out.write(f"    {' '.join(sorted(children[parent]))} - {pddl_parent}\n")
+    out.write("  )\n")
+
+
+def _requirements(domain: Domain) -> str:
+    reqs = [":strips", ":typing"]
+    negative = any(
+        isinstance(c, Literal) and not c.positive for a in domain.actions for c in a.precondition
+    )
+    if negative:
+        reqs.append(":negative-preconditions")
+    if domain.functions:
+        reqs.append(":numeric-fluents")
+    return " ".join(reqs)
+
+
+def _signature(params: Iterable[tuple[str, str]], types: NameMap) -> str:
+    return " ".join(f"?{n} - {types.pddl(t)}" for n, t in params)
+
+
+def write_domain(domain: Domain, out: TextIO, names: Names) -> None:
+    """Write the PDDL domain of `domain` to `out`."""
+    out.write(f"(define (domain {domain.name})\n")
+    out.write(f"  (:requirements {_requirements(domain)})\n")
+    _types_section(out, domain.types, names.types)
+    out.write("  (:predicates\n")
+    for p in domain.predicates:
+        _comment(out, p.comment, "    ")
+        sig = _signature(zip(_vars(p.params), p.params, strict=True), names.types)
+        out.write(f"    ({names.predicates.pddl(p.name)}{' ' + sig if sig else ''})\n")
+    out.write("  )\n")
+    if domain.functions:
+        out.write("  (:functions\n")
+        for f in domain.functions:
+            _comment(out, f.comment, "    ")
+            sig = _signature(zip(_vars(f.params), f.params, strict=True), names.types)
+            out.write(f"    ({names.functions.pddl(f.name)} {sig})\n")
+        out.write("  )\n")
+    for action in domain.actions:
+        _write_action(out, action, names)
+    out.write(")\n")
+
+
+def _write_action(out: TextIO, action: Action, names: Names) -> None:
+    w = _Writer(names, variables=True)
+    out.write("\n")
+    _comment(out, action.comment, "  ")
+    out.write(f"  (:action {names.actions.pddl(action.name)}\n")
+    params = _signature(((p.name, p.type) for p in action.parameters), names.types)
+    out.write(f"    :parameters ({params})\n")
+    out.write("    :precondition")
+    pre = [w.condition(c) for c in action.precondition]
+    if pre:
+        _conjunction(out, pre, "      ")
+    else:
+        out.write(" (and)")
+    out.write("\n    :effect")
+    _conjunction(out, [w.effect(e) for e in action.effect], "      ")
+    out.write(")\n")
+
+
+def write_problem(problem: Problem, out: TextIO, names: Names) -> None:
+    """Write the PDDL problem of `problem` to `out`."""
+    w = _Writer(names, variables=False)
+    out.write(f"(define (problem {problem.name})\n")
+    out.write(f"  (:domain {problem.domain_name})\n")
+    out.write("  (:objects\n")
+    by_type: defaultdict[str, list[str]] = defaultdict(list)
+    for o in problem.objects:
+        by_type[o.type].append(names.objects.pddl(o.name))
+    for type_name in sorted(by_type):
+        members = sorted(by_type[type_name])
+        for i in range(0, len(members), OBJECTS_PER_LINE):
+            chunk = " ".join(members[i : i + OBJECTS_PER_LINE])
+            out.write(f"    {chunk} - {names.types.pddl(type_name)}\n")
+    out.write("  )\n  (:init\n")
+    for atom in problem.init:
+        out.write(f"    {w.atom(atom)}\n")
+    for term, value in problem.values:
+        out.write(f"    (= {w.term(term)} {_number(value)})\n")
+    out.write("  )\n  (:goal")
+    _conjunction(out, [w.condition(c) for c in problem.goal], "    ")
+    out.write(")\n)\n")
+
+
+def domain_text(compiled: Compiled, names: Names | None = None) -> str:
+    """The PDDL domain as a string."""
+    out = io.StringIO()
+    write_domain(compiled.domain, out, names or Names(compiled))
+    return out.getvalue()
+
+
+def problem_text(compiled: Compiled, names: Names | None = None) -> str:
+    """The PDDL problem as a string."""
+    out = io.StringIO()
+    write_problem(compiled.problem, out, names or Names(compiled))
+    return out.getvalue()
+
+
+def write_files(compiled: Compiled, out_dir: Path) -> tuple[Path, Path]:
+    """domain.pddl and problem.pddl in `out_dir`, both or neither."""
+    names = Names(compiled)
+    domain, problem = write_texts(out_dir, {
+        "domain.pddl": domain_text(compiled, names),
+        "problem.pddl": problem_text(compiled, names),
+    })
+    return domain, problem
