@@ -40,18 +40,21 @@ def _message(text: str, data: bytes, syntax: str) -> str:
 
 
 _PREFIX_DECL = re.compile(rb"<(?:owl:)?Prefix\b[^>]*\bname=[\"']([^\"']*)[\"']")
-_PREFIX_USE = re.compile(
-    rb"abbreviatedIRI=[\"']([^\"':]*):|<(?:owl:)?AbbreviatedIRI>\s*([^\s<:]*):"
+_PREFIX_USES = (
+    re.compile(rb"abbreviatedIRI=[\"']([^\"':]*):"),
+    re.compile(rb"<(?:owl:)?AbbreviatedIRI>\s*([^\s<:]*):"),
 )
 
 
 def _check_prefixes(data: bytes, source: str) -> None:
     """OWL/XML: every abbreviated IRI must use a declared Prefix (the parser would keep it raw)."""
     declared = set(_PREFIX_DECL.findall(data))
-    for use in _PREFIX_USE.finditer(data):
-        prefix = use.group(1) if use.group(1) is not None else use.group(2)
-        if prefix not in declared:
-            line = data[: use.start()].count(b"\n") + 1
+    for pattern in _PREFIX_USES:
+        undefined = set(pattern.findall(data)) - declared
+        if undefined:
+            prefix = min(undefined)
+            first = next(m for m in pattern.finditer(data) if m.group(1) == prefix)
+            line = data[: first.start()].count(b"\n") + 1
             raise LoadError(
                 f"line {line}: not valid OWL/XML: undefined prefix "
                 f"'{prefix.decode(errors='replace')}:'",

@@ -1,0 +1,98 @@
+"""Compile benchmark: `python -m benchmarks.compile` (or `make bench`).
+
+Generates cells of several sizes, times `kitcomp compile` end to end as a user runs it (a new
+process each time, so start-up and imports count), and, on the largest cell, the parse alone by
+our loader and by rdflib side by side. Medians of several runs; the table is printed and written
+to benchmarks/results/compile.md.
+"""
+
+from __future__ import annotations
+
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from kitcomp.generate import spec_for, write_cell
+
+RESULTS = Path(__file__).resolve().parent / "results"
+#: (part types, parts per kit, kits): 100, 1,000 and 10,000 parts.
+SIZES = ((5, 10, 10), (10, 50, 20), (10, 500, 20))
+RUNS = 5
+
+
+def _median_seconds(command: list[str], runs: int = RUNS) -> float:
+    times = []
+    for _ in range(runs):
+        start = time.perf_counter()
+        subprocess.run(command, check=True, capture_output=True)
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def _parse_seconds(path: Path, runs: int = 3) -> tuple[float, float, int]:
+    """Median seconds to parse `path` (RDF/XML) with our loader and with rdflib, and triples."""
+    import rdflib
+
+    from kitcomp.loaders.registry import read_graph
+
+    ours, theirs, count = [], [], 0
+    for _ in range(runs):
+        start = time.perf_counter()
+        count = len(read_graph(path))
+        ours.append(time.perf_counter() - start)
+        start = time.perf_counter()
+        rdflib.Graph().parse(path, format="xml")
+        theirs.append(time.perf_counter() - start)
+    return statistics.median(ours), statistics.median(theirs), count
+
+
+def main() -> None:
+    kitcomp = str(Path(sys.executable).with_name("kitcomp"))
+    rows = ["| parts | kits | init file | triples (init) | compile, end to end (s) |",
+            "|---:|---:|---:|---:|---:|"]
+    with tempfile.TemporaryDirectory() as tmp:
+        largest = None
+        for types, per_kit, kits in SIZES:
+            spec = spec_for(types, per_kit, kits)
+            cell = Path(tmp) / spec.name
+            write_cell(spec, cell)
+            from kitcomp.loaders.registry import read_graph
+
+            triples = len(read_graph(cell / "init.owl"))
+            seconds = _median_seconds([kitcomp, "compile", str(cell), "-o", str(cell / "out")])
+            size = (cell / "init.owl").stat().st_size / 1e6
+            rows.append(f"| {per_kit * kits:,} | {kits} | {size:.1f} MB | {triples:,} | "
+                        f"{seconds:.2f} |")
+            print(rows[-1], flush=True)
+            largest = cell
+        assert largest is not None
+        rdf = largest / "init.rdf"
+        import pyhornedowl
+
+        onto = pyhornedowl.open_ontology_from_file(str(largest / "init.owl"), "owx")
+        rdf.write_text(onto.save_to_string("owl"))
+        ours, theirs, count = _parse_seconds(rdf)
+    lines = [
+        "# Compile benchmark",
+        "",
+        f"Machine: {platform.machine()}, Python {platform.python_version()}; "
+        f"medians of {RUNS} runs, each a new `kitcomp compile` process.",
+        "",
+        *rows,
+        "",
+        f"Parsing the 10,000-part init file as RDF/XML ({count:,} triples), same run, "
+        f"medians of 3: kitcomp's loader {ours:.2f} s, rdflib {theirs:.2f} s "
+        f"(rdflib takes {theirs / ours:.1f} times as long).",
+        "",
+    ]
+    RESULTS.mkdir(exist_ok=True)
+    (RESULTS / "compile.md").write_text("\n".join(lines))
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,30 @@
+"""Shared fixtures: the shipped example, the shipped ontologies, and a CLI runner."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLE = ROOT / "examples" / "a2b2c1"
+ONTOLOGIES = ROOT / "ontologies"
+SHARED = ROOT.parent / "shared"
+
+
+@pytest.fixture
+def example_copy(tmp_path: Path) -> Path:
+    """A writable copy of examples/a2b2c1 with the ontologies beside it."""
+    cell = tmp_path / "a2b2c1"
+    shutil.copytree(EXAMPLE, cell)
+    for name in ("kitting.owl", "soap.owl"):
+        shutil.copy(ONTOLOGIES / name, tmp_path / name)
+    return cell
+
+
+@pytest.fixture
+def runner() -> CliRunner:
+    """A click runner that keeps stderr apart from stdout."""
+    return CliRunner()

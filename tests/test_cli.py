@@ -1,0 +1,83 @@
+"""The command line: compile and generate as a user runs them, and start-up that stays light."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+from click.testing import CliRunner
+
+from kitcomp.cli import main
+
+from .conftest import EXAMPLE, ONTOLOGIES, ROOT
+
+HEAVY = ("owlready2", "rdflib", "pyhornedowl", "unified_planning", "numpy", "trimesh", "lxml")
+
+
+def test_help_imports_no_heavy_library() -> None:
+    code = ("import sys; from kitcomp.cli import main\n"
+            "try:\n    main(['--help'])\nexcept SystemExit:\n    pass\n"
+            f"print([m for m in {HEAVY!r} if m in sys.modules])")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip().splitlines()[-1] == "[]"
+
+
+def test_compile_a_cell_folder(runner: CliRunner, tmp_path: Path) -> None:
+    result = runner.invoke(main, ["compile", str(EXAMPLE), "-o", str(tmp_path / "out")])
+    assert result.exit_code == 0, result.output
+    assert "10 actions" in result.output
+    assert "26 objects" in result.output
+    assert (tmp_path / "out" / "domain.pddl").read_text().startswith(
+        "(define (domain kitting-domain)")
+    assert "(define (problem kitting-problem)" in (tmp_path / "out" / "problem.pddl").read_text()
+
+
+def test_compile_named_files_gives_the_same_pddl(runner: CliRunner, tmp_path: Path) -> None:
+    runner.invoke(main, ["compile", str(EXAMPLE), "-o", str(tmp_path / "a")])
+    result = runner.invoke(main, [
+        "compile", str(ONTOLOGIES / "kitting.owl"), str(ONTOLOGIES / "soap.owl"),
+        "--init", str(EXAMPLE / "init.owl"), "--goal", str(EXAMPLE / "goal.owl"),
+        "-o", str(tmp_path / "b")])
+    assert result.exit_code == 0, result.output
+    for name in ("domain.pddl", "problem.pddl"):
+        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()
+
+
+def test_compile_needs_an_output_folder(runner: CliRunner) -> None:
+    result = runner.invoke(main, ["compile", str(EXAMPLE)])
+    assert result.exit_code == 2
+    assert "--out" in result.stderr
+
+
+def test_generated_cell_compiles(runner: CliRunner, tmp_path: Path) -> None:
+    cell = tmp_path / "cell"
+    result = runner.invoke(main, ["generate", "--parts-types", "3", "--parts-per-kit", "6",
+                                  "--kits", "2", "-o", str(cell)])
+    assert result.exit_code == 0, result.output
+    assert "12 parts, 2 kit(s) of design a2b2c2" in result.output
+    result = runner.invoke(main, ["compile", str(cell), "-o", str(tmp_path / "out")])
+    assert result.exit_code == 0, result.output
+    problem = (tmp_path / "out" / "problem.pddl").read_text()
+    assert "kit_a2b2c2_1 kit_a2b2c2_2 - Kit" in problem
+    assert "(kit-location-lbwk kit_a2b2c2_2 finished_kit_receiver)" in problem
+    assert "(= (quantity-partstray part_c_tray) 4)" in problem
+
+
+def test_written_files_are_readable_by_others(runner: CliRunner, tmp_path: Path) -> None:
+    runner.invoke(main, ["compile", str(EXAMPLE), "-o", str(tmp_path)])
+    assert (tmp_path / "domain.pddl").stat().st_mode & 0o044 == 0o044
+    assert not [p.name for p in tmp_path.iterdir() if p.name.startswith(".")]
+
+
+def test_wheel_ships_the_ontologies(tmp_path: Path) -> None:
+    subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps", "--no-build-isolation",
+         "-w", str(tmp_path), str(ROOT)],
+        check=True, capture_output=True,
+    )
+    (wheel,) = tmp_path.glob("kitcomp-*.whl")
+    names = zipfile.ZipFile(wheel).namelist()
+    assert "kitcomp/data/ontologies/kitting.owl" in names
+    assert "kitcomp/data/ontologies/soap.owl" in names
