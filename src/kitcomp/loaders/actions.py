@@ -37,7 +37,7 @@ def negative_assertions(graph: Graph) -> Negatives:
             raise ModelError(
                 "a NegativePropertyAssertion needs one sourceIndividual, assertionProperty and "
                 "targetIndividual",
-                graph.source,
+                graph.source_of(node),
             )
         found[(str(sources[0]), str(props[0]))].append(str(targets[0]))
     return dict(found)
@@ -108,10 +108,15 @@ def _kitting_type(schema: Schema, individual: str) -> str:
     graph = schema.graph
     types = sorted(t for t in graph.types(individual) if t != v.NAMED_INDIVIDUAL)
     kitting = [t for t in types if t in schema.kitting]
-    if len(kitting) != 1:
-        shown = ", ".join(local_name(t) for t in types) or "none"
-        raise ModelError(f"has {len(kitting)} Kitting classes (classes: {shown}); exactly 1 needed",
+    if not kitting:
+        shown = ", ".join(f"<{t}>" for t in types)
+        what = f"its class {shown} is not a Kitting class" if types else "it has no class"
+        raise ModelError(f"action parameter: {what}; its type must be one Kitting class",
                          occ.where(graph, individual))
+    if len(kitting) > 1:
+        shown = ", ".join(local_name(t) for t in kitting)
+        raise ModelError(f"action parameter has {len(kitting)} Kitting classes ({shown}); "
+                         "its type must be one Kitting class", occ.where(graph, individual))
     return kitting[0]
 
 

@@ -47,8 +47,11 @@ def local_name(iri: str) -> str:
 class Graph:
     """Triples of one or more files, indexed by subject-predicate and predicate-object."""
 
-    def __init__(self, triples: Iterable[Triple], source: str) -> None:
+    def __init__(
+        self, triples: Iterable[Triple], source: str, origins: dict[str, str] | None = None
+    ) -> None:
         self.source = source
+        self._origins = origins or {}
         self._sp: defaultdict[tuple[str, str], list[Term]] = defaultdict(list)
         self._po: defaultdict[tuple[str, Term], list[str]] = defaultdict(list)
         self._subjects: dict[str, set[str]] = {}
@@ -96,7 +99,20 @@ class Graph:
         """Every subject, in the order first seen."""
         return iter(self._subjects)
 
+    def source_of(self, term: str) -> str:
+        """The file (or files) with triples about `term`: the place to name in an error."""
+        return self._origins.get(term, self.source)
+
 
 def merge(graphs: Iterable[Graph], source: str) -> Graph:
-    """One graph with the triples of all."""
-    return Graph((t for g in graphs for t in g.triples()), source)
+    """One graph with the triples of all; each subject remembers the files it came from."""
+    graphs = list(graphs)
+    origins: dict[str, str] = {}
+    for g in graphs:
+        for s in g.iter_subjects():
+            known = origins.get(s)
+            if known is None:
+                origins[s] = g.source
+            elif g.source not in known.split(", "):
+                origins[s] = f"{known}, {g.source}"
+    return Graph((t for g in graphs for t in g.triples()), source, origins)

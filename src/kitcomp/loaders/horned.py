@@ -31,12 +31,36 @@ def to_rdfxml(data: bytes, syntax: str, source: str) -> bytes:
 def _message(text: str, data: bytes, syntax: str) -> str:
     """`line N: not valid ...: reason`, the line found from the parser's byte span."""
     text = " ".join(text.split())
-    span = re.search(r"ByteSpan\((\d+)\.\.", text)
+    if syntax == "owlxml" and ("ParserError" in text or "EoF" in text):
+        xml = _xml_error(data)
+        if xml:
+            return xml
+    span = re.search(r"ByteSpan\((\d+)\.\.(\d+)\)", text)
     reason = re.search(r'Error\("([^"]*)"', text)
     detail = reason.group(1) if reason else text.removeprefix("Failed to open ontology: ")[:300]
+    if span and detail == "undefined prefix":
+        name = data[int(span.group(1)):int(span.group(2))].split(b":", 1)[0]
+        detail = f"undefined prefix '{name.decode(errors='replace')}:'"
     line = data[: int(span.group(1))].count(b"\n") + 1 if span else 0
     where = f"line {line}: " if line else ""
     return f"{where}not valid {_LABEL[syntax]}: {detail}"
+
+
+def _xml_error(data: bytes) -> str:
+    """`line N: not valid OWL/XML: reason` when `data` is not well-formed XML ('' when it is).
+
+    py-horned-owl's XML errors carry no position; expat (already checked safe: no external
+    DTDs or entities, no nested entities) finds the line.
+    """
+    from xml.parsers import expat
+
+    from kitcomp.loaders.owlready import xml_reason
+
+    try:
+        expat.ParserCreate().Parse(data, True)
+    except expat.ExpatError as e:
+        return f"line {e.lineno}: not valid OWL/XML: {xml_reason(expat.ErrorString(e.code))}"
+    return ""
 
 
 _PREFIX_DECL = re.compile(rb"<(?:owl:)?Prefix\b[^>]*\bname=[\"']([^\"']*)[\"']")

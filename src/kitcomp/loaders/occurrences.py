@@ -25,7 +25,7 @@ class Binding:
 
 def where(graph: Graph, iri: str) -> str:
     """`file: <iri>`, for error messages."""
-    return f"{graph.source}: <{iri}>"
+    return f"{graph.source_of(iri)}: <{iri}>"
 
 
 def _kind_of(graph: Graph, iri: str, kinds: dict[str, Kind], what: str) -> Kind:
@@ -79,8 +79,8 @@ def _bind(
                              where(graph, iri))
         if not schema.is_subclass(binding.type_iri, wanted):
             raise ModelError(
-                f"{kind.name} parameter {position} {binding.name} is a "
-                f"{local_name(binding.type_iri)}, not a {local_name(wanted)}",
+                f"{kind.name} parameter {position} {binding.name} is of class "
+                f"{local_name(binding.type_iri)}, not {local_name(wanted)} (or a subclass of it)",
                 where(graph, iri),
             )
         names.append(binding.name)

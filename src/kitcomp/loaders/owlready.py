@@ -17,6 +17,19 @@ from kitcomp.loaders.graph import Lit, Term, Triple
 
 _LABEL = {"rdfxml": "RDF/XML", "ntriples": "N-Triples"}
 _BATCH = 100_000
+#: expat's words for a file that stops early, said plainly.
+_XML_REASONS = {
+    "no element found": "the file ends before its elements are closed (is it cut short?)",
+    "unclosed token": "the file ends inside a tag (is it cut short?)",
+    "unbound prefix": "undefined (unbound) namespace prefix",
+}
+
+
+def xml_reason(text: str) -> str:
+    """An XML parser's (expat's) reason, in words a modeller recognises."""
+    for words, plain in _XML_REASONS.items():
+        text = text.replace(words, plain)
+    return text
 
 
 class _Collector:
@@ -64,7 +77,7 @@ def parse(data: bytes, syntax: str, source: str, blank_prefix: str) -> list[Trip
     try:
         _parser(syntax)(io.BytesIO(data), sink)
     except owlready2.OwlReadyOntologyParsingError as e:
-        raise LoadError(_message(e, syntax), source) from None
+        raise LoadError(_message(e, syntax, data), source) from None
     except (ValueError, UnicodeDecodeError, IndexError) as e:
         if syntax == "ntriples":
             from kitcomp.loaders.turtle import explain_ntriples
@@ -79,16 +92,32 @@ def _detail(error: BaseException) -> str:
     return " ".join(str(error).split()) or type(error).__name__
 
 
-def _message(error: BaseException, syntax: str) -> str:
+def _message(error: BaseException, syntax: str, data: bytes) -> str:
     text = _detail(error)
     line = re.search(r"line (\d+)(, column (\d+))?", text)
     cause = error.__cause__ or error.__context__
     reason = ""
     if cause is not None:
         reason = re.sub(r":?\s*line \d+, column \d+$", "", _detail(cause))
-        reason = ": " + reason.replace("unbound prefix", "undefined (unbound) namespace prefix")
+        prefix = ""
+        if reason == "unbound prefix" and line and line.group(3):
+            prefix = _unbound_prefix(data, int(line.group(1)), int(line.group(3)))
+        reason = ": " + xml_reason(reason) + (f" '{prefix}:'" if prefix else "")
     where = f"line {line.group(1)}: " if line else ""
     return f"{where}not valid {_LABEL[syntax]}{reason}"
+
+
+def _unbound_prefix(data: bytes, line: int, column: int) -> str:
+    """The undeclared prefix in the start tag where expat stopped ('' when not found)."""
+    lines = data.split(b"\n", line)
+    if len(lines) < line:
+        return ""
+    tag = re.sub(rb"\"[^\"]*\"|'[^']*'", b"", lines[line - 1][column:].split(b">", 1)[0])
+    declared = set(re.findall(rb"xmlns:([\w.-]+)\s*=", data)) | {b"xml", b"xmlns"}
+    for use in re.finditer(rb"([A-Za-z_][\w.-]*):[A-Za-z_]", tag):
+        if use.group(1) not in declared:
+            return use.group(1).decode(errors="replace")
+    return ""
 
 
 def _triples(sink: _Collector, blank_prefix: str) -> list[Triple]:

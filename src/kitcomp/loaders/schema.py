@@ -35,7 +35,7 @@ class Schema:
 
     def where(self, iri: str) -> str:
         """The file and IRI to name in an error about `iri`."""
-        return f"{self.graph.source}: <{iri}>"
+        return f"{self.graph.source_of(iri)}: <{iri}>"
 
     def kitting_class(self, iri: str) -> KittingClass:
         """The model value of Kitting class `iri`."""
@@ -129,7 +129,7 @@ def _parents(graph: Graph) -> dict[str, str | None]:
             raise ModelError(
                 f"class has {len(named)} named parents ({', '.join(local_name(p) for p in named)});"
                 " the Kitting and SOAP trees allow one",
-                f"{graph.source}: <{cls}>",
+                f"{graph.source_of(cls)}: <{cls}>",
             )
         parents[cls] = named[0] if named else None
     return parents

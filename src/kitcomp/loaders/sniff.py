@@ -83,18 +83,29 @@ def check_xml_safety(data: bytes, path: Path) -> None:
     head = data[:1048576]
     doctype = _DOCTYPE.search(head)
     if doctype is None:
-        if b"<!ENTITY" in head or b"<!DOCTYPE" in head:
-            raise LoadError("malformed or unsupported DOCTYPE declaration", str(path))
+        found = re.search(rb"<!(ENTITY|DOCTYPE)", head)
+        if found:
+            raise LoadError(f"line {_line(head, found.start())}: malformed or unsupported "
+                            "DOCTYPE declaration", str(path))
         return
     declaration = doctype.group(0)
     before_subset = declaration.split(b"[", 1)[0]
     if re.search(rb"\b(SYSTEM|PUBLIC)\b", before_subset):
-        raise LoadError("DOCTYPE refers to an external DTD; not allowed", str(path))
+        raise LoadError(f"line {_line(head, doctype.start())}: DOCTYPE names an external DTD "
+                        "(SYSTEM/PUBLIC: a file or URL to read); not allowed", str(path))
     for entity in _ENTITY.finditer(doctype.group("subset") or b""):
         name = entity.group("name").decode(errors="replace")
         rest = entity.group("rest")
-        if entity.group(1) or re.match(rb"(SYSTEM|PUBLIC)\b", rest):
-            raise LoadError(f"entity '{name}' is external or a parameter entity; not allowed",
-                            str(path))
+        line = _line(head, doctype.start("subset") + entity.start())
+        if entity.group(1):
+            raise LoadError(f"line {line}: parameter entity '%{name}'; not allowed", str(path))
+        if re.match(rb"(SYSTEM|PUBLIC)\b", rest):
+            raise LoadError(f"line {line}: entity '{name}' is external (SYSTEM/PUBLIC: it names a "
+                            "file or URL to read); not allowed", str(path))
         if b"&" in rest or b"%" in rest:
-            raise LoadError(f"entity '{name}' refers to other entities; not allowed", str(path))
+            raise LoadError(f"line {line}: entity '{name}' refers to other entities; not allowed "
+                            "(nested entities can expand to gigabytes)", str(path))
+
+
+def _line(data: bytes, offset: int) -> int:
+    return data[:offset].count(b"\n") + 1

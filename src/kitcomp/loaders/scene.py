@@ -1,0 +1,327 @@
+"""Scene snapshots (JSON) -> `kitcomp.model.scene.Scene`.
+
+The file is checked against schemas/scene.schema.json (JSON Schema draft 2020-12), then
+semantically: finite numbers, unit orthogonal axes, positive sizes, unique names, known classes
+(when the Kitting classes are given), references that exist and do not form a cycle, mesh files
+that exist and are not too large. Every error is one LoadError (the file cannot be read as a scene)
+or ModelError (it reads, but describes an impossible scene) whose `where` names the file, the JSON
+path and, inside an object, the object's name.
+"""
+
+from __future__ import annotations
+
+import difflib
+import functools
+import importlib
+import io
+import json
+import math
+from collections.abc import Iterator, Set
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from kitcomp.errors import LoadError, ModelError
+from kitcomp.geometry.pose import GeometryError, Pose, matrix_to_tuple
+from kitcomp.geometry.shapes import Box, Cylinder, Mesh, Shape
+from kitcomp.loaders.sniff import read_bytes
+from kitcomp.model.scene import DEFAULT_TOLERANCE, WORLD, Scene, SceneObject
+from kitcomp.resources import data_dir
+
+#: Scene files larger than this are refused before being read (bytes).
+MAX_SCENE_BYTES = 64 * 1024 * 1024
+#: Mesh files larger than this are refused before being read (bytes).
+MAX_MESH_BYTES = 256 * 1024 * 1024
+SCHEMA_FILE = "scene.schema.json"
+
+
+@dataclass(frozen=True)
+class _Spec:
+    """One object as read, before its pose is chained to the world."""
+
+    index: int
+    name: str
+    cls: str
+    ref: str
+    pose: Pose
+    shape: Shape
+
+
+@dataclass(frozen=True)
+class _Ctx:
+    """What every check needs to say where it failed."""
+
+    source: str
+    base_dir: Path
+    known_classes: Set[str] | None
+    max_mesh_bytes: int
+
+    def where(self, path: str, name: str | None = None) -> str:
+        return f"{self.source} {path}" + (f" (object {name})" if name else "")
+
+
+def read_scene(
+    path: str | Path,
+    known_classes: Set[str] | None = None,
+    *,
+    max_bytes: int = MAX_SCENE_BYTES,
+    max_mesh_bytes: int = MAX_MESH_BYTES,
+) -> Scene:
+    """The scene in JSON file `path`; mesh files are found relative to its folder.
+
+    When `known_classes` (the Kitting class names) is given, an object of another class is an
+    error.
+    """
+    p = Path(path)
+    data = read_bytes(p, max_bytes)
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as e:
+        raise LoadError(f"not UTF-8 text (byte {e.start})", str(p)) from None
+    return parse_scene(text, str(p), p.parent, known_classes, max_mesh_bytes=max_mesh_bytes)
+
+
+def parse_scene(
+    text: str,
+    source: str = "<scene>",
+    base_dir: Path | None = None,
+    known_classes: Set[str] | None = None,
+    *,
+    max_mesh_bytes: int = MAX_MESH_BYTES,
+) -> Scene:
+    """The scene in JSON `text`; `source` names it in errors, `base_dir` anchors mesh files."""
+    ctx = _Ctx(source, base_dir or Path.cwd(), known_classes, max_mesh_bytes)
+    doc = _parse_json(text, source)
+    _validate_schema(doc, ctx)
+    specs = _read_objects(doc["objects"], ctx)
+    order = _chain_order(specs, ctx)
+    objects = _place(specs, order)
+    return Scene(
+        objects=objects,
+        tolerance=_tolerance(doc, ctx),
+        timestamp=doc.get("timestamp"),
+        source=source,
+    )
+
+
+# -- JSON and schema ------------------------------------------------------------------------------
+
+def _unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for key, value in pairs:
+        if key in out:
+            raise ValueError(f"duplicate key {key!r} in one JSON object")
+        out[key] = value
+    return out
+
+
+def _parse_json(text: str, source: str) -> Any:
+    try:
+        return json.loads(text, object_pairs_hook=_unique_keys)
+    except json.JSONDecodeError as e:
+        where = f"{source}, line {e.lineno}, column {e.colno}"
+        raise LoadError(f"invalid JSON: {e.msg}", where) from None
+    except ValueError as e:
+        raise LoadError(f"invalid JSON: {e}", source) from None
+    except RecursionError:
+        raise LoadError("invalid JSON: nested too deeply", source) from None
+
+
+@functools.cache
+def _validator() -> Any:
+    jsonschema = importlib.import_module("jsonschema")  # imported on first use, untyped
+    path = data_dir("schemas") / SCHEMA_FILE
+    try:
+        schema = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as e:
+        raise LoadError(f"cannot read the scene schema: {e}", str(path)) from None
+    return jsonschema.Draft202012Validator(schema)
+
+
+def _validate_schema(doc: Any, ctx: _Ctx) -> None:
+    best_match = importlib.import_module("jsonschema.exceptions").best_match
+    error = best_match(_validator().iter_errors(doc))
+    if error is None:
+        return
+    path = list(error.absolute_path)
+    raise LoadError(_schema_message(error), ctx.where(_json_path(path), _name_at(doc, path)))
+
+
+def _schema_message(error: Any) -> str:
+    """jsonschema's message, said more plainly for the common cases."""
+    kind, value = error.validator, error.validator_value
+    if kind == "exclusiveMinimum":
+        return f"must be greater than {value}, got {error.instance!r}"
+    if kind in ("minProperties", "maxProperties") and error.absolute_path and \
+            error.absolute_path[-1] == "shape":
+        return "a shape is exactly one of box, cylinder or mesh"
+    if kind == "not":
+        return f"{error.instance!r} is reserved for the world frame"
+    if kind == "pattern":
+        return (f"{error.instance!r} is not a name (letters, digits, _ . -; not starting with "
+                "a digit)")
+    return str(error.message)
+
+
+def _json_path(parts: list[str | int]) -> str:
+    return "$" + "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in parts)
+
+
+def _name_at(doc: Any, parts: list[str | int]) -> str | None:
+    """The name of the object a JSON path lies in, if it lies in one."""
+    if len(parts) >= 2 and parts[0] == "objects" and isinstance(parts[1], int):
+        obj = doc["objects"][parts[1]]
+        if isinstance(obj, dict) and isinstance(obj.get("name"), str):
+            return str(obj["name"])
+    return None
+
+
+def _tolerance(doc: dict[str, Any], ctx: _Ctx) -> float:
+    value = _float(doc.get("tolerance", DEFAULT_TOLERANCE))
+    if not math.isfinite(value):
+        raise ModelError(f"tolerance {value} is not a finite number", ctx.where("$.tolerance"))
+    return value
+
+
+# -- objects --------------------------------------------------------------------------------------
+
+def _read_objects(items: list[dict[str, Any]], ctx: _Ctx) -> list[_Spec]:
+    first: dict[str, int] = {}
+    specs = []
+    for i, item in enumerate(items):
+        name = str(item["name"])
+        if name in first:
+            raise ModelError(f"duplicate object name {name!r} (first at $.objects[{first[name]}])",
+                             ctx.where(f"$.objects[{i}].name", name))
+        first[name] = i
+        _check_class(str(item["class"]), i, name, ctx)
+        specs.append(_Spec(i, name, str(item["class"]), str(item["pose"]["ref"]),
+                           _read_pose(item["pose"], i, name, ctx),
+                           _read_shape(item["shape"], i, name, ctx)))
+    return specs
+
+
+def _check_class(cls: str, i: int, name: str, ctx: _Ctx) -> None:
+    known = ctx.known_classes
+    if known is None or cls in known:
+        return
+    close = difflib.get_close_matches(cls, sorted(known), n=1)
+    hint = f" (did you mean {close[0]!r}?)" if close else ""
+    raise ModelError(f"{cls!r} is not a class of the Kitting ontology{hint}",
+                     ctx.where(f"$.objects[{i}].class", name))
+
+
+def _float(v: Any) -> float:
+    """A JSON number as a float; an integer too large for a float becomes +-inf."""
+    try:
+        return float(v)
+    except OverflowError:
+        return math.inf if v > 0 else -math.inf
+
+
+def _vec(values: list[Any]) -> tuple[float, float, float]:
+    return (_float(values[0]), _float(values[1]), _float(values[2]))
+
+
+def _read_pose(pose: dict[str, Any], i: int, name: str, ctx: _Ctx) -> Pose:
+    for key in ("point", "x_axis", "z_axis"):
+        for k, v in enumerate(pose[key]):
+            if not math.isfinite(_float(v)):
+                raise ModelError(f"{key}[{k}] is {v}, not a finite number",
+                                 ctx.where(f"$.objects[{i}].pose.{key}[{k}]", name))
+    try:
+        return Pose(_vec(pose["point"]), _vec(pose["x_axis"]), _vec(pose["z_axis"]))
+    except GeometryError as e:
+        raise ModelError(e.reason, ctx.where(f"$.objects[{i}].pose.{e.field}", name)) from None
+
+
+def _read_shape(shape: dict[str, Any], i: int, name: str, ctx: _Ctx) -> Shape:
+    kind, params = next(iter(shape.items()))
+    path = f"$.objects[{i}].shape.{kind}"
+    try:
+        if kind == "box":
+            return Box(_float(params["length"]), _float(params["width"]),
+                       _float(params["height"]))
+        if kind == "cylinder":
+            return Cylinder(_float(params["radius"]), _float(params["height"]))
+        return Mesh(_mesh_vertices(str(params["file"]), ctx.where(f"{path}.file", name), ctx))
+    except GeometryError as e:
+        raise ModelError(e.reason, ctx.where(f"{path}.{e.field}", name)) from None
+
+
+def _mesh_vertices(file: str, where: str, ctx: _Ctx) -> NDArray[np.float64]:
+    """The vertices of a mesh file (any format trimesh reads), size-checked before reading."""
+    path = ctx.base_dir / file
+    if not path.is_file():
+        raise LoadError(f"mesh file not found: {path}", where)
+    try:
+        data = read_bytes(path, ctx.max_mesh_bytes)
+    except LoadError as e:
+        raise LoadError(f"mesh file {path}: {e.what}", where) from None
+    import trimesh
+
+    try:
+        mesh = trimesh.load(io.BytesIO(data), file_type=path.suffix.lstrip(".").lower(),
+                            force="mesh")
+    except Exception as e:  # trimesh raises many kinds for a bad file
+        raise LoadError(f"cannot read mesh file {path}: {e}", where) from None
+    if not isinstance(mesh, trimesh.Trimesh):
+        raise LoadError(f"mesh file {path} does not hold a triangle mesh", where)
+    vertices = np.asarray(mesh.vertices, dtype=np.float64)
+    if vertices.ndim != 2 or vertices.shape[0] == 0:
+        raise ModelError(f"mesh file {path} has no vertices", where)
+    return vertices
+
+
+# -- references -----------------------------------------------------------------------------------
+
+def _chain_order(specs: list[_Spec], ctx: _Ctx) -> list[int]:
+    """Indices of specs so that every object comes after its reference object."""
+    by_name = {s.name: s for s in specs}
+    for s in specs:
+        if s.ref != WORLD and s.ref not in by_name:
+            raise ModelError(f"unknown reference object {s.ref!r} (neither {WORLD!r} nor an "
+                             "object of this scene)",
+                             ctx.where(f"$.objects[{s.index}].pose.ref", s.name))
+    placed: set[str] = set()
+    order: list[int] = []
+    for s in specs:
+        chain = list(_chain(s, by_name, placed, ctx))
+        for link in reversed(chain):
+            placed.add(link.name)
+            order.append(link.index)
+    return order
+
+
+def _chain(start: _Spec, by_name: dict[str, _Spec], placed: set[str],
+           ctx: _Ctx) -> Iterator[_Spec]:
+    """`start` and its unplaced references, nearest first; a cycle is an error."""
+    seen: list[str] = []
+    s: _Spec | None = start
+    while s is not None and s.name not in placed:
+        if s.name in seen:
+            cycle = " -> ".join([*seen[seen.index(s.name):], s.name])
+            raise ModelError(f"pose references form a cycle: {cycle}",
+                             ctx.where(f"$.objects[{s.index}].pose.ref", s.name))
+        seen.append(s.name)
+        yield s
+        s = by_name.get(s.ref)
+
+
+def _place(specs: list[_Spec], order: list[int]) -> tuple[SceneObject, ...]:
+    """World transforms and bounds, chaining each pose to its reference's world transform."""
+    world: dict[str, NDArray[np.float64]] = {}
+    for i in order:
+        s = specs[i]
+        local = s.pose.matrix()
+        world[s.name] = local if s.ref == WORLD else world[s.ref] @ local
+    objects = []
+    for s in specs:
+        m = world[s.name]
+        lo, hi = s.shape.world_bounds(m)
+        objects.append(SceneObject(s.name, s.cls, s.ref, matrix_to_tuple(m), _vec(list(lo)),
+                                   _vec(list(hi))))
+    return tuple(objects)
