@@ -1,0 +1,6 @@
+<?xml version="1.0" encoding="UTF-8" standalone="no"?>
+<!-- Lets Protégé resolve the init and goal files' imports to the shipped ontologies, offline. -->
+<catalog prefer="public" xmlns="urn:oasis:names:tc:entity:xmlns:xml:catalog">
+    <uri name="https://kitcomp.org/ontologies/kitting" uri="../../ontologies/kitting.owl"/>
+    <uri name="https://kitcomp.org/ontologies/soap" uri="../../ontologies/soap.owl"/>
+</catalog>
