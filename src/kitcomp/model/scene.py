@@ -1,0 +1,111 @@
+"""A sensed scene snapshot: named objects of Kitting classes, their world poses and bounds.
+
+Plain values only (tuples of floats, no numpy): `kitcomp.geometry.bounds_arrays(scene)` turns the
+bounds into arrays for the vectorised relations.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+Vec3 = tuple[float, float, float]
+Row4 = tuple[float, float, float, float]
+#: A 4x4 homogeneous transform, row by row: object frame -> world frame.
+Matrix4 = tuple[Row4, Row4, Row4, Row4]
+
+#: The name of the world frame in `ref`; no object may have it.
+WORLD = "world"
+#: Default length tolerance of a scene (metres): the sensor uncertainty of poses.
+DEFAULT_TOLERANCE = 0.005
+
+
+def _finite(values: tuple[float, ...]) -> bool:
+    return all(isinstance(v, float) and math.isfinite(v) for v in values)
+
+
+@dataclass(frozen=True)
+class SceneObject:
+    """One object: its name, Kitting class, pose reference, world transform and world bounds.
+
+    `ref` is the object its pose was given relative to ("world" or another object's name). It is
+    part of the snapshot's meaning, not only of its arithmetic: the NIST kitting locations say
+    what an object is located on or held by through their reference object.
+    `lo`, `hi` are the world-frame axis-aligned bounds of its shape (see kitcomp.geometry.shapes).
+    """
+
+    name: str
+    cls: str
+    ref: str
+    transform: Matrix4
+    lo: Vec3
+    hi: Vec3
+
+    def __post_init__(self) -> None:
+        if not self.name or self.name == WORLD:
+            raise ValueError(f"an object needs a name other than {WORLD!r}")
+        if not self.cls:
+            raise ValueError(f"object {self.name} needs a class")
+        if len(self.transform) != 4 or any(len(r) != 4 for r in self.transform):
+            raise ValueError(f"object {self.name}: the transform must be 4x4")
+        if not _finite(tuple(v for r in self.transform for v in r)):
+            raise ValueError(f"object {self.name}: the transform must hold finite floats")
+        if len(self.lo) != 3 or len(self.hi) != 3 or not _finite(self.lo + self.hi):
+            raise ValueError(f"object {self.name}: bounds must be 3 finite floats each")
+        if any(a > b for a, b in zip(self.lo, self.hi, strict=True)):
+            raise ValueError(f"object {self.name}: bounds have lo > hi")
+
+    @property
+    def point(self) -> Vec3:
+        """The origin of the object's frame in the world."""
+        t = self.transform
+        return (t[0][3], t[1][3], t[2][3])
+
+    @property
+    def centre(self) -> Vec3:
+        """The centre of the world bounds."""
+        return ((self.lo[0] + self.hi[0]) / 2.0, (self.lo[1] + self.hi[1]) / 2.0,
+                (self.lo[2] + self.hi[2]) / 2.0)
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A snapshot: objects in file order, the length tolerance (metres), when, and from where."""
+
+    objects: tuple[SceneObject, ...]
+    tolerance: float = DEFAULT_TOLERANCE
+    timestamp: str | None = None
+    source: str = ""
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.tolerance, float) and math.isfinite(self.tolerance)
+                and self.tolerance >= 0.0):
+            raise ValueError(f"scene tolerance must be a finite float >= 0, got {self.tolerance}")
+        seen: set[str] = set()
+        for o in self.objects:
+            if o.name in seen:
+                raise ValueError(f"two objects are named {o.name}")
+            seen.add(o.name)
+        for o in self.objects:
+            if o.ref != WORLD and o.ref not in seen:
+                raise ValueError(f"object {o.name} refers to unknown object {o.ref}")
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """Object names in order (the row order of `bounds_arrays`)."""
+        return tuple(o.name for o in self.objects)
+
+    def index(self, name: str) -> int:
+        """The position of object `name`; KeyError if absent."""
+        for i, o in enumerate(self.objects):
+            if o.name == name:
+                return i
+        raise KeyError(name)
+
+    def get(self, name: str) -> SceneObject:
+        """Object `name`; KeyError if absent."""
+        return self.objects[self.index(name)]
+
+    def of_class(self, cls: str) -> tuple[SceneObject, ...]:
+        """The objects whose class is exactly `cls`."""
+        return tuple(o for o in self.objects if o.cls == cls)
