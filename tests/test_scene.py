@@ -316,14 +316,18 @@ def scene_files() -> list[Path]:
 
 def test_the_examples_ship() -> None:
     assert [p.name for p in scene_files()] == [
-        "00-initial.json", "01-after-put-kit-tray.json", "02-after-put-part-b.json",
+        "00-initial.json", "01-after-attach-tray-gripper.json", "02-after-take-kit-tray.json",
+        "03-after-put-kit-tray.json", "04-after-attach-part-gripper.json",
+        "05-after-take-part-b.json", "06-after-put-part-b.json",
         "90-failed-part-dropped.json", "91-failed-kittray-not-on-table.json"]
 
 
 @pytest.mark.parametrize("path", scene_files(), ids=lambda p: p.stem)
 def test_examples_match_the_cell(path: Path) -> None:
     scene = read_scene(path, known_classes=kitting_classes())
-    assert {o.name: o.cls for o in scene.objects} == init_objects()
+    objects = {o.name: o.cls for o in scene.objects}
+    assert {n: objects.get(n) for n in init_objects()} == init_objects()
+    assert set(objects) - set(init_objects()) == {"parts_stand"}  # furniture not in the problem
     assert scene.tolerance == 0.005
 
 
@@ -351,8 +355,8 @@ INSIDE = {RCC8.NTPP, RCC8.TPP}
 def test_initial_scene_geometry() -> None:
     r = Rel("00-initial.json")
     for t in "abc":
-        x, y, z = r(f"part_{t}_tray", "work_table_1")
-        assert x in INSIDE and y in INSIDE and z == RCC8.EC        # trays rest on the table
+        x, y, z = r(f"part_{t}_tray", "parts_stand")
+        assert x in INSIDE and y in INSIDE and z == RCC8.EC        # trays rest on the stand
         for k in range(1, 5):
             x, y, z = r(f"part_{t}_{k}", f"part_{t}_tray")
             assert x in INSIDE and y in INSIDE and z == RCC8.TPP    # parts on the tray bottoms
@@ -367,7 +371,7 @@ def test_initial_scene_geometry() -> None:
 
 
 def test_kit_tray_on_the_table_and_hanging() -> None:
-    on = Rel("01-after-put-kit-tray.json")
+    on = Rel("03-after-put-kit-tray.json")
     x, y, z = on("kit_tray_1", "work_table_1")
     assert x in INSIDE and y in INSIDE and z == RCC8.EC
     assert on("tray_gripper", "kit_tray_1")[2] == RCC8.DC
@@ -381,7 +385,7 @@ def test_kit_tray_on_the_table_and_hanging() -> None:
 
 
 def test_part_in_the_kit_and_dropped() -> None:
-    put = Rel("02-after-put-part-b.json")
+    put = Rel("06-after-put-part-b.json")
     x, y, z = put("part_b_1", "kit_a2b2c1")
     assert x in INSIDE and y in INSIDE and z == RCC8.TPP
     assert put("part_gripper", "part_b_1")[2] == RCC8.DC               # holding nothing

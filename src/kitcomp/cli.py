@@ -1,7 +1,8 @@
 """The kitcomp command line. The only module that prints or exits.
 
-Exit status: 0 success; 2 bad input (one line on stderr: where, and what is wrong);
-3 an internal error (a bug: please report it; KITCOMP_DEBUG=1 shows the traceback).
+Exit status: 0 success; 1 a checked predicate does not hold; 2 bad input (one line on stderr:
+where, and what is wrong); 3 an internal error (a bug: please report it; KITCOMP_DEBUG=1 shows
+the traceback).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ import click
 
 from kitcomp.errors import KitcompError, LoadError
 
+EXIT_FAILED_CHECK = 1
 EXIT_BAD_INPUT = 2
 EXIT_INTERNAL = 3
 
@@ -120,6 +122,134 @@ def generate_command(part_types: int, parts_per_kit: int, kits: int, stock: int,
     parts = sum(spec.tray_stock(n) for _, n in spec.per_kit)
     click.echo(f"{', '.join(map(str, written))}: {parts} parts, {kits} kit(s) of design "
                f"{spec.design}")
+
+
+def _literal_text(check: Any) -> str:
+    atom = f"({' '.join((check.predicate, *check.args))})"
+    return atom if check.expected else f"(not {atom})"
+
+
+def _print_checks(checks: list[Any], explain: bool) -> None:
+    from kitcomp.check import explanation_text
+
+    for c in checks:
+        status = "  -  " if c.holds is None else " ok  " if c.ok else "FAIL "
+        note = "not spatial" if c.holds is None else ("" if c.ok else
+               f"expected {'true' if c.expected else 'false'}, is {str(c.holds).lower()}")
+        click.echo(f"{status}{_literal_text(c):<60} {note}".rstrip())
+        if explain and c.detail:
+            text = explanation_text(c.detail, limit=99 if not c.ok else 1)
+            for line in text.splitlines():
+                click.echo(f"        {line}")
+    spatial = [c for c in checks if c.holds is not None]
+    failed = [c for c in spatial if not c.ok]
+    click.echo(f"{len(spatial) - len(failed)} of {len(spatial)} spatial checks as expected"
+               + (f"; {len(failed)} fail" if failed else ""))
+
+
+@main.command("check-predicates")
+@click.argument("scene", type=click.Path(path_type=Path))
+@click.option("--action", "action", metavar='"NAME ARG ..."',
+              help="Check this ground action's preconditions (--phase pre) or effects (post).")
+@click.option("--phase", type=click.Choice(["pre", "post"]), default="pre", show_default=True)
+@click.option("--predicate", "predicates", multiple=True, metavar='"NAME ARG ..."',
+              help="Check this predicate (repeatable); prefix 'not ' to expect it false.")
+@click.option("--explain", is_flag=True, help="Say which relations held or failed, with gaps.")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
+@click.option("--ontology", "ontologies", multiple=True, type=click.Path(path_type=Path),
+              help="Ontology file (repeatable; default: the shipped Kitting and SOAP).")
+@_reported
+def check_predicates_command(scene: Path, action: str | None, phase: str,
+                             predicates: tuple[str, ...], explain: bool, as_json: bool,
+                             ontologies: tuple[Path, ...]) -> None:
+    """Evaluate predicates on a scene snapshot through RCC8 and intermediate relations.
+
+    Without --action or --predicate, every spatial predicate is evaluated for every binding of
+    scene objects of the right classes, and the ones that hold are listed (exit 0). With them,
+    exit status is 0 when every checked predicate is as expected, 1 when one is not.
+
+    \b
+      kitcomp check-predicates scene.json
+      kitcomp check-predicates scene.json --action "put-part robot_1 part_a_1 kit_a2b2c1 \\
+          work_table_1 part_a_tray" --phase pre
+      kitcomp check-predicates scene.json --predicate "part-location-kit part_a_1 kit_a2b2c1" \\
+          --explain --json
+    """
+    import json
+
+    from kitcomp import check
+    from kitcomp.loaders import load_knowledge
+    from kitcomp.loaders.scene import read_scene
+    from kitcomp.model import Literal
+
+    knowledge = load_knowledge(ontologies)
+    snapshot = read_scene(scene, knowledge.class_names())
+    ev = check.Evaluator(knowledge, snapshot)
+    listing = action is None and not predicates
+    literals: list[Literal] = []
+    if action is not None:
+        literals += check.action_literals(knowledge, action, phase)
+    for text in predicates:
+        negated = text.strip().startswith("not ")
+        atom = check.parse_atom(text.strip()[4:] if negated else text)
+        literals.append(Literal(atom, not negated))
+    if listing:
+        literals = check.all_bindings(ev)
+    checks = check.run_checks(ev, literals, explain)
+    spatial = [c for c in checks if c.holds is not None]
+    all_hold = all(c.ok for c in spatial)
+    if as_json:
+        doc: dict[str, Any] = {"scene": str(scene), "checks": [c.to_json() for c in checks],
+                               "all_hold": all_hold}
+        if action is not None:
+            doc.update(action=action, phase=phase)
+        click.echo(json.dumps(doc, indent=2))
+    elif listing:
+        held = [c for c in checks if c.holds]
+        for c in held:
+            click.echo(_literal_text(c))
+        click.echo(f"{len(held)} of {len(checks)} spatial predicate bindings hold in {scene}")
+    else:
+        _print_checks(checks, explain)
+    if not listing and not all_hold:
+        sys.exit(EXIT_FAILED_CHECK)
+
+
+@main.command("relations")
+@click.argument("scene", type=click.Path(path_type=Path))
+@click.option("--object", "only", multiple=True, help="Only pairs with this object (repeatable).")
+@click.option("--json", "as_json", is_flag=True, help="Print a JSON list.")
+@_reported
+def relations_command(scene: Path, only: tuple[str, ...], as_json: bool) -> None:
+    """The raw layer: per-axis RCC8 relations and directions for every ordered pair."""
+    import json
+
+    from kitcomp.geometry import RCC8, Direction, bounds_arrays, directions, relations
+    from kitcomp.loaders.scene import read_scene
+
+    snapshot = read_scene(scene)
+    for name in only:
+        if name not in snapshot.names:
+            raise LoadError(f"no object {name!r} in the scene", str(scene))
+    lo, hi = bounds_arrays(snapshot)
+    codes = relations(lo, hi, snapshot.tolerance)
+    dirs = directions(lo, hi, snapshot.tolerance)
+    rows: list[dict[str, Any]] = []
+    for i, a in enumerate(snapshot.names):
+        for j, b in enumerate(snapshot.names):
+            if i == j or (only and a not in only and b not in only):
+                continue
+            rel = {axis: RCC8(int(codes[i, j, k])).name for k, axis in enumerate("xyz")}
+            way = {axis: Direction(int(dirs[i, j, k])).name.title() for k, axis in enumerate("xyz")}
+            rows.append({"a": a, "b": b, **rel, "directions": way})
+    if as_json:
+        click.echo(json.dumps(rows, indent=2))
+        return
+    for r in rows:
+        signs = "".join({"Plus": "+", "Minus": "-", "Same": "="}[r["directions"][ax]]
+                        for ax in "xyz")
+        click.echo(f"{r['a']:<24} {r['b']:<24} x={r['x']:<5} y={r['y']:<5} z={r['z']:<5} "
+                   f"{signs}")
 
 
 if __name__ == "__main__":

@@ -11,11 +11,13 @@ from kitcomp.loaders.actions import read_domain
 from kitcomp.loaders.graph import Graph, Lit, merge
 from kitcomp.loaders.instances import read_problem
 from kitcomp.loaders.registry import read_graph
-from kitcomp.loaders.schema import read_schema
-from kitcomp.model import Compiled
+from kitcomp.loaders.schema import Schema, read_schema
+from kitcomp.loaders.spatial import read_spatial
+from kitcomp.model import Compiled, Domain
+from kitcomp.model.knowledge import Knowledge
 from kitcomp.resources import default_ontologies
 
-__all__ = ["find_cell_files", "load_cell", "read_graph"]
+__all__ = ["find_cell_files", "load_cell", "load_knowledge", "read_graph"]
 
 INSTANCE_SUFFIXES = (".owl", ".rdf", ".owx", ".ofn", ".ttl", ".nt")
 DEFAULT_DOMAIN = "kitting-domain"
@@ -47,16 +49,26 @@ def load_cell(
 ) -> Compiled:
     """Read the ontologies and the init and goal files of a cell into a domain and a problem."""
     init_path, goal_path = _instance_paths(cell, init, goal)
-    onto_paths = [Path(p) for p in ontologies] or default_ontologies()
-    onto_graphs = [read_graph(p, f"o{i}.") for i, p in enumerate(onto_paths)]
-    schema_graph = merge(onto_graphs, ", ".join(str(p) for p in onto_paths))
-    schema = read_schema(schema_graph)
-    domain = read_domain(schema, _label(onto_graphs, DEFAULT_DOMAIN, v.ACTION))
+    schema, domain = _read_ontologies(ontologies)
     init_graph = read_graph(init_path, "i.")
     goal_graph = read_graph(goal_path, "g.")
     problem = read_problem(schema, domain, init_graph, goal_graph,
                            _label([init_graph], DEFAULT_PROBLEM, None))
     return Compiled(domain, problem)
+
+
+def _read_ontologies(ontologies: Sequence[str | Path]) -> tuple[Schema, Domain]:
+    onto_paths = [Path(p) for p in ontologies] or default_ontologies()
+    onto_graphs = [read_graph(p, f"o{i}.") for i, p in enumerate(onto_paths)]
+    schema = read_schema(merge(onto_graphs, ", ".join(str(p) for p in onto_paths)))
+    return schema, read_domain(schema, _label(onto_graphs, DEFAULT_DOMAIN, v.ACTION))
+
+
+def load_knowledge(ontologies: Sequence[str | Path] = ()) -> Knowledge:
+    """The domain, the spatial formulas and the Kitting class tree of the ontologies."""
+    schema, domain = _read_ontologies(ontologies)
+    classes = sorted((schema.kitting_class(c) for c in schema.kitting), key=lambda c: c.name)
+    return Knowledge(domain, read_spatial(schema), tuple(classes))
 
 
 def _instance_paths(

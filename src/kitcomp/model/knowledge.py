@@ -1,0 +1,37 @@
+"""What the ontologies know, before any cell: the domain, the spatial formulas, the class tree."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from kitcomp.model.kitting import KittingClass
+from kitcomp.model.soap import Domain
+from kitcomp.model.spatial import SpatialModel
+
+
+@dataclass(frozen=True)
+class Knowledge:
+    """The planning domain, the spatial model and every Kitting class (sorted by name)."""
+
+    domain: Domain
+    spatial: SpatialModel
+    classes: tuple[KittingClass, ...]
+    _parents: dict[str, str | None] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "_parents", {c.name: c.parent for c in self.classes})
+
+    def class_names(self) -> set[str]:
+        """Names of every Kitting class."""
+        return set(self._parents)
+
+    def is_subclass(self, name: str, of: str) -> bool:
+        """Whether Kitting class `name` is `of` or below it."""
+        current: str | None = name
+        seen: set[str] = set()
+        while current is not None and current not in seen:
+            if current == of:
+                return True
+            seen.add(current)
+            current = self._parents.get(current)
+        return False

@@ -1,0 +1,181 @@
+"""check-predicates on the shipped scenes: good steps hold, failed steps name what broke."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from kitcomp.check import Evaluator, action_literals, all_bindings, run_checks
+from kitcomp.cli import main
+from kitcomp.loaders import load_knowledge
+from kitcomp.loaders.scene import read_scene
+from kitcomp.model.knowledge import Knowledge
+
+from .conftest import EXAMPLE, ONTOLOGIES
+
+SCENES = EXAMPLE / "scenes"
+ATTACH_TRAY = "attach-eff robot_1 tray_gripper tray_gripper_holder"
+TAKE_TRAY = "take-kit-tray robot_1 kit_tray_1 empty_kit_tray_supply tray_gripper work_table_1"
+PUT_TRAY = "put-kit-tray robot_1 kit_tray_1 work_table_1"
+TAKE_B = "take-part robot_1 part_b_1 part_b_tray part_gripper work_table_1 kit_a2b2c1"
+PUT_B = "put-part robot_1 part_b_1 kit_a2b2c1 work_table_1 part_b_tray"
+
+# (scene, action, phase): each scene is the state after one plan step and before the next.
+GOOD = [
+    ("00-initial", ATTACH_TRAY, "pre"),
+    ("01-after-attach-tray-gripper", ATTACH_TRAY, "post"),
+    ("01-after-attach-tray-gripper", TAKE_TRAY, "pre"),
+    ("02-after-take-kit-tray", TAKE_TRAY, "post"),
+    ("02-after-take-kit-tray", PUT_TRAY, "pre"),
+    ("03-after-put-kit-tray", PUT_TRAY, "post"),
+    ("03-after-put-kit-tray", "create-kit kit_a2b2c1 kit_tray_1 work_table_1", "pre"),
+    ("03-after-put-kit-tray", "remove-eff robot_1 tray_gripper tray_gripper_holder", "pre"),
+    ("04-after-attach-part-gripper", "look-for-part robot_1 part_b_1 part_b_tray part_gripper",
+     "pre"),
+    ("04-after-attach-part-gripper", TAKE_B, "pre"),
+    ("05-after-take-part-b", TAKE_B, "post"),
+    ("05-after-take-part-b", PUT_B, "pre"),
+    ("06-after-put-part-b", PUT_B, "post"),
+]
+
+
+@pytest.fixture(scope="module")
+def knowledge() -> Knowledge:
+    return load_knowledge()
+
+
+def _checks(knowledge: Knowledge, scene: str, action: str, phase: str, explain: bool = False):
+    ev = Evaluator(knowledge, read_scene(SCENES / f"{scene}.json", knowledge.class_names()))
+    return run_checks(ev, action_literals(knowledge, action, phase), explain)
+
+
+@pytest.mark.parametrize(("scene", "action", "phase"), GOOD)
+def test_every_spatial_condition_holds_in_the_good_scenes(
+    knowledge: Knowledge, scene: str, action: str, phase: str
+) -> None:
+    checks = _checks(knowledge, scene, action, phase)
+    spatial = [c for c in checks if c.spatial]
+    assert spatial, "the action has spatial conditions"
+    assert [c for c in spatial if not c.ok] == []
+
+
+def test_dropped_part_breaks_exactly_part_location_kit(knowledge: Knowledge) -> None:
+    checks = _checks(knowledge, "90-failed-part-dropped", PUT_B, "post", explain=True)
+    failed = [c for c in checks if not c.ok]
+    assert [(c.predicate, c.args) for c in failed] == [
+        ("part-location-kit", ("part_b_1", "kit_a2b2c1"))]
+    assert "x: DC, gap 0.073 m" in failed[0].explanation
+    assert "RestsIn" in failed[0].explanation
+
+
+def test_tray_not_released_breaks_the_put_kit_tray_effects(knowledge: Knowledge) -> None:
+    checks = _checks(knowledge, "91-failed-kittray-not-on-table", PUT_TRAY, "post", True)
+    failed = {(c.predicate, c.expected) for c in checks if not c.ok}
+    assert failed == {
+        ("kittray-location-worktable", True), ("on-worktable-kittray", True),
+        ("robot-empty", True), ("kittray-location-robot", False),
+        ("robot-holds-kittray", False), ("worktable-empty", False),
+    }
+    on_table = next(c for c in checks if c.predicate == "kittray-location-worktable")
+    assert "z: DC, gap 0.050 m" in on_table.explanation
+
+
+def test_non_spatial_predicates_are_reported_not_guessed(knowledge: Knowledge) -> None:
+    checks = _checks(knowledge, "06-after-put-part-b", PUT_B, "post")
+    flags = [c for c in checks if c.predicate == "part-not-searched"]
+    assert flags and flags[0].holds is None and not flags[0].spatial
+
+
+def test_listing_finds_the_initial_state(knowledge: Knowledge) -> None:
+    ev = Evaluator(knowledge, read_scene(SCENES / "00-initial.json", knowledge.class_names()))
+    held = {(c.predicate, *c.args) for c in run_checks(ev, all_bindings(ev), False) if c.holds}
+    assert ("kittray-location-lbwekt", "kit_tray_1", "empty_kit_tray_supply") in held
+    assert ("part-location-partstray", "part_a_3", "part_a_tray") in held
+    assert ("part-location-partstray", "part_a_3", "part_b_tray") not in held
+    assert ("worktable-empty", "work_table_1") in held
+    assert ("robot-with-no-endeffector", "robot_1") in held
+
+
+def test_exit_status_follows_the_checks(runner: CliRunner) -> None:
+    good = runner.invoke(main, ["check-predicates", str(SCENES / "06-after-put-part-b.json"),
+                                "--action", PUT_B, "--phase", "post"])
+    assert good.exit_code == 0, good.output
+    bad = runner.invoke(main, ["check-predicates", str(SCENES / "90-failed-part-dropped.json"),
+                               "--action", PUT_B, "--phase", "post", "--explain"])
+    assert bad.exit_code == 1
+    assert "FAIL (part-location-kit part_b_1 kit_a2b2c1)" in bad.output
+    assert "gap 0.073 m" in bad.output
+
+
+def test_json_output(runner: CliRunner) -> None:
+    result = runner.invoke(main, [
+        "check-predicates", str(SCENES / "90-failed-part-dropped.json"),
+        "--predicate", "part-location-kit part_b_1 kit_a2b2c1", "--explain", "--json"])
+    assert result.exit_code == 1
+    doc = json.loads(result.output)
+    assert doc["all_hold"] is False
+    (check,) = doc["checks"]
+    assert check["predicate"] == "part-location-kit"
+    assert check["args"] == ["part_b_1", "kit_a2b2c1"]
+    assert check["holds"] is False and check["spatial"] is True
+    assert "gap 0.073 m" in check["explanation"]
+
+
+def test_relations_json(runner: CliRunner) -> None:
+    result = runner.invoke(main, ["relations", str(SCENES / "00-initial.json"), "--json",
+                                  "--object", "part_a_1"])
+    assert result.exit_code == 0, result.output
+    rows = json.loads(result.output)
+    row = next(r for r in rows if r["a"] == "part_a_1" and r["b"] == "part_a_tray")
+    assert (row["x"], row["y"], row["z"]) == ("NTPP", "NTPP", "TPP")
+    assert row["directions"]["z"] == "Minus"
+    back = next(r for r in rows if r["a"] == "part_a_tray" and r["b"] == "part_a_1")
+    assert back["z"] == "TPPi"
+
+
+@pytest.mark.parametrize(("args", "words"), [
+    (["--action", "fly robot_1"], "unknown action 'fly'"),
+    (["--action", "put-kit-tray robot_1 kit_tray_1"], "takes 3 arguments"),
+    (["--predicate", "part-location-kit part_z_9 kit_a2b2c1"], "part_z_9 not in the scene"),
+    (["--predicate", "part-location-kit robot_1 kit_a2b2c1"], "robot_1 is a Robot"),
+    (["--predicate", "part-levitates part_a_1"], "unknown predicate 'part-levitates'"),
+])
+def test_bad_queries_exit_2(runner: CliRunner, args: list[str], words: str) -> None:
+    result = runner.invoke(main, ["check-predicates", str(SCENES / "00-initial.json"), *args])
+    assert result.exit_code == 2
+    assert words in result.stderr
+    assert "Traceback" not in result.stderr
+
+
+def test_a_new_predicate_needs_no_python(tmp_path: Path, runner: CliRunner) -> None:
+    """A predicate added to soap.owl (as data) is evaluated with no change to kitcomp."""
+    import rdflib
+    from rdflib import OWL, RDF, RDFS, BNode, Namespace
+
+    soap = Namespace("https://kitcomp.org/ontologies/soap#")
+    kit = Namespace("https://kitcomp.org/ontologies/kitting#")
+    g = rdflib.Graph().parse(ONTOLOGIES / "soap.owl", format="xml")
+    new = soap["part-away-from-kit"]
+    g.add((new, RDF.type, OWL.Class))
+    g.add((new, RDFS.subClassOf, soap.Predicate))
+    for prop, cls in ((soap.hasPredicate_TargetParameter, kit.Part),
+                      (soap.hasPredicate_ReferenceParameter, kit.Kit)):
+        r = BNode()
+        g.add((r, RDF.type, OWL.Restriction))
+        g.add((r, OWL.onProperty, prop))
+        g.add((r, OWL.allValuesFrom, cls))
+        g.add((new, RDFS.subClassOf, r))
+    g.add((new, OWL.equivalentClass, soap.NotInContactWith))
+    g.serialize(tmp_path / "soap.owl", format="xml")
+    args = ["check-predicates", "--ontology", str(ONTOLOGIES / "kitting.owl"),
+            "--ontology", str(tmp_path / "soap.owl"),
+            "--predicate", "part-away-from-kit part_b_1 kit_a2b2c1"]
+    dropped = runner.invoke(main, [*args[:1], str(SCENES / "90-failed-part-dropped.json"),
+                                   *args[1:]])
+    assert dropped.exit_code == 0, dropped.output
+    placed = runner.invoke(main, [*args[:1], str(SCENES / "06-after-put-part-b.json"),
+                                  *args[1:]])
+    assert placed.exit_code == 1
