@@ -179,3 +179,32 @@ def test_a_new_predicate_needs_no_python(tmp_path: Path, runner: CliRunner) -> N
     placed = runner.invoke(main, [*args[:1], str(SCENES / "06-after-put-part-b.json"),
                                   *args[1:]])
     assert placed.exit_code == 1
+
+
+def test_init_from_scene_replaces_only_the_spatial_facts(runner: CliRunner, tmp_path: Path) -> None:
+    plain = runner.invoke(main, ["compile", str(EXAMPLE), "-o", str(tmp_path / "plain")])
+    assert plain.exit_code == 0
+    result = runner.invoke(main, [
+        "compile", str(EXAMPLE), "--init-from-scene", str(SCENES / "06-after-put-part-b.json"),
+        "-o", str(tmp_path / "scene")])
+    assert result.exit_code == 0, result.output
+    before = (tmp_path / "plain" / "problem.pddl").read_text()
+    after = (tmp_path / "scene" / "problem.pddl").read_text()
+    assert "(part-location-kit part_b_1 kit_a2b2c1)" in after
+    assert "(part-location-partstray part_b_1 part_b_tray)" not in after
+    assert "(kit-location-worktable kit_a2b2c1 work_table_1)" in after
+    assert "(worktable-empty work_table_1)" not in after
+    for kept in ("(part-not-searched)", "(origin-part part_b_1 part_b_tray)",
+                 "(endeffector-type-part part_gripper part_b_1)",
+                 "(= (capacity-kit kit_a2b2c1 part_a_tray) 2)"):
+        assert kept in before and kept in after
+
+
+def test_plot_draws_the_scene(runner: CliRunner, tmp_path: Path) -> None:
+    picture = tmp_path / "scene.png"
+    result = runner.invoke(main, [
+        "check-predicates", str(SCENES / "90-failed-part-dropped.json"), "--action", PUT_B,
+        "--phase", "post", "--plot", str(picture)])
+    assert result.exit_code == 1
+    assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert picture.stat().st_size > 10_000

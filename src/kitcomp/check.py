@@ -8,7 +8,7 @@ Intermediate relations are computed once per scene and shared by every predicate
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -18,6 +18,7 @@ from kitcomp.errors import ModelError
 from kitcomp.geometry import RCC8, Axis, Direction, bounds_arrays, describe, directions, gaps
 from kitcomp.geometry import relations as rcc8_relations
 from kitcomp.model.knowledge import Knowledge
+from kitcomp.model.problem import Compiled
 from kitcomp.model.scene import Scene
 from kitcomp.model.soap import Atom, Literal
 from kitcomp.model.spatial import (
@@ -372,3 +373,30 @@ def run_checks(ev: Evaluator, literals: list[Literal], explain: bool) -> list[Ch
     """Check every literal (after checking names and classes)."""
     check_types(ev, literals)
     return [check_literal(ev, lit, explain) for lit in literals]
+
+
+def init_from_scene(compiled: Compiled, ev: Evaluator) -> tuple[Compiled, dict[str, int]]:
+    """The problem with its spatial init facts derived from the scene (seed: re-plan from what
+    the sensors see). Non-spatial facts and numeric values stay as the init file gives them, and
+    so do spatial facts about objects the scene does not show."""
+    problem = compiled.problem
+    spatial = {d.name for d in ev.knowledge.spatial.predicates}
+    in_scene = set(ev.names)
+    types = {o.name: o.type for o in problem.objects}
+    derived: set[Atom] = set()
+    for lit in all_bindings(ev):
+        atom = lit.atom
+        if not all(a in types for a in atom.args):
+            continue
+        pred = ev.knowledge.domain.predicate(atom.predicate)
+        if all(ev.knowledge.domain.is_subtype(types[a], t)
+               for a, t in zip(atom.args, pred.params, strict=True)) and ev.holds(
+                   atom.predicate, atom.args):
+            derived.add(atom)
+    kept = {a for a in problem.init
+            if a.predicate not in spatial or not set(a.args) <= in_scene}
+    init = tuple(sorted(kept | derived))
+    counts = {"from_scene": len(derived), "kept": len(kept),
+              "dropped": len({a for a in problem.init if a not in kept} - derived),
+              "added": len(derived - set(problem.init))}
+    return Compiled(compiled.domain, replace(problem, init=init)), counts

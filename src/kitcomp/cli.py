@@ -68,11 +68,13 @@ def _split_paths(paths: tuple[Path, ...]) -> tuple[Path | None, list[Path]]:
 @click.argument("paths", nargs=-1, type=click.Path(path_type=Path))
 @click.option("--init", "init", type=click.Path(path_type=Path), help="Init instance file.")
 @click.option("--goal", "goal", type=click.Path(path_type=Path), help="Goal instance file.")
+@click.option("--init-from-scene", "scene", type=click.Path(path_type=Path),
+              help="Derive the init's spatial facts from this scene snapshot.")
 @click.option("-o", "--out", "out", type=click.Path(path_type=Path), required=True,
               help="Folder for domain.pddl and problem.pddl.")
 @_reported
 def compile_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
-                    out: Path) -> None:
+                    scene: Path | None, out: Path) -> None:
     """Compile ontologies and init/goal files into PDDL domain and problem files.
 
     PATHS: a cell folder (holding init.* and goal.*) and/or ontology files; without
@@ -83,11 +85,21 @@ def compile_command(paths: tuple[Path, ...], init: Path | None, goal: Path | Non
       kitcomp compile ontologies/kitting.owl ontologies/soap.owl \\
           --init examples/a2b2c1/init.owl --goal examples/a2b2c1/goal.owl -o out/
     """
-    from kitcomp.api import load, write_pddl
+    from kitcomp.api import write_pddl
+    from kitcomp.loaders import load_cell_and_knowledge
 
     started = time.perf_counter()
     cell, ontologies = _split_paths(paths)
-    model = load(cell, ontologies=ontologies, init=init, goal=goal)
+    model, knowledge = load_cell_and_knowledge(cell, ontologies, init, goal)
+    if scene is not None:
+        from kitcomp.check import Evaluator, init_from_scene
+        from kitcomp.loaders.scene import read_scene
+
+        ev = Evaluator(knowledge, read_scene(scene, knowledge.class_names()))
+        model, counts = init_from_scene(model, ev)
+        click.echo(f"{scene}: {counts['from_scene']} spatial facts from the scene "
+                   f"({counts['added']} not in the init file, {counts['dropped']} of the init "
+                   f"file's no longer true); {counts['kept']} facts kept from the init file")
     domain_path, problem_path = write_pddl(model, out)
     d, p = model.domain, model.problem
     click.echo(f"{domain_path}: {len(d.actions)} actions, {len(d.predicates)} predicates, "
@@ -158,10 +170,12 @@ def _print_checks(checks: list[Any], explain: bool) -> None:
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 @click.option("--ontology", "ontologies", multiple=True, type=click.Path(path_type=Path),
               help="Ontology file (repeatable; default: the shipped Kitting and SOAP).")
+@click.option("--plot", "plot", type=click.Path(path_type=Path),
+              help="Also draw the scene to this PNG, coloured by the checks.")
 @_reported
 def check_predicates_command(scene: Path, action: str | None, phase: str,
                              predicates: tuple[str, ...], explain: bool, as_json: bool,
-                             ontologies: tuple[Path, ...]) -> None:
+                             ontologies: tuple[Path, ...], plot: Path | None) -> None:
     """Evaluate predicates on a scene snapshot through RCC8 and intermediate relations.
 
     Without --action or --predicate, every spatial predicate is evaluated for every binding of
@@ -196,6 +210,12 @@ def check_predicates_command(scene: Path, action: str | None, phase: str,
     if listing:
         literals = check.all_bindings(ev)
     checks = check.run_checks(ev, literals, explain)
+    if plot is not None:
+        from kitcomp.plot import plot_scene
+
+        shown = [c for c in checks if c.holds] if listing else checks
+        label = f"{scene.name}: {action} ({phase})" if action else scene.name
+        plot_scene(snapshot, shown, plot, label)
     spatial = [c for c in checks if c.holds is not None]
     all_hold = all(c.ok for c in spatial)
     if as_json:

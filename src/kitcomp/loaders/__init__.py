@@ -17,7 +17,8 @@ from kitcomp.model import Compiled, Domain
 from kitcomp.model.knowledge import Knowledge
 from kitcomp.resources import default_ontologies
 
-__all__ = ["find_cell_files", "load_cell", "load_knowledge", "read_graph"]
+__all__ = ["find_cell_files", "load_cell", "load_cell_and_knowledge", "load_knowledge",
+           "read_graph"]
 
 INSTANCE_SUFFIXES = (".owl", ".rdf", ".owx", ".ofn", ".ttl", ".nt")
 DEFAULT_DOMAIN = "kitting-domain"
@@ -48,13 +49,23 @@ def load_cell(
     goal: str | Path | None,
 ) -> Compiled:
     """Read the ontologies and the init and goal files of a cell into a domain and a problem."""
+    return load_cell_and_knowledge(cell, ontologies, init, goal)[0]
+
+
+def load_cell_and_knowledge(
+    cell: str | Path | None,
+    ontologies: Sequence[str | Path],
+    init: str | Path | None,
+    goal: str | Path | None,
+) -> tuple[Compiled, Knowledge]:
+    """`load_cell`, and the ontologies' knowledge (spatial formulas, class tree) with it."""
     init_path, goal_path = _instance_paths(cell, init, goal)
     schema, domain = _read_ontologies(ontologies)
     init_graph = read_graph(init_path, "i.")
     goal_graph = read_graph(goal_path, "g.")
     problem = read_problem(schema, domain, init_graph, goal_graph,
                            _label([init_graph], DEFAULT_PROBLEM, None))
-    return Compiled(domain, problem)
+    return Compiled(domain, problem), _knowledge(schema, domain)
 
 
 def _read_ontologies(ontologies: Sequence[str | Path]) -> tuple[Schema, Domain]:
@@ -66,7 +77,10 @@ def _read_ontologies(ontologies: Sequence[str | Path]) -> tuple[Schema, Domain]:
 
 def load_knowledge(ontologies: Sequence[str | Path] = ()) -> Knowledge:
     """The domain, the spatial formulas and the Kitting class tree of the ontologies."""
-    schema, domain = _read_ontologies(ontologies)
+    return _knowledge(*_read_ontologies(ontologies))
+
+
+def _knowledge(schema: Schema, domain: Domain) -> Knowledge:
     classes = sorted((schema.kitting_class(c) for c in schema.kitting), key=lambda c: c.name)
     return Knowledge(domain, read_spatial(schema), tuple(classes))
 
