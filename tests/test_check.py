@@ -208,3 +208,55 @@ def test_plot_draws_the_scene(runner: CliRunner, tmp_path: Path) -> None:
     assert result.exit_code == 1
     assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert picture.stat().st_size > 10_000
+
+
+def test_dropped_part_names_its_failure_mode(runner: CliRunner) -> None:
+    result = runner.invoke(main, ["check-predicates", str(SCENES / "90-failed-part-dropped.json"),
+                                  "--action", PUT_B, "--phase", "post", "--json"])
+    assert result.exit_code == 1
+    (mode,) = json.loads(result.output)["failure_modes"]
+    assert mode["name"] == "part-dropped"
+    assert (mode["severity"], mode["occurrence"], mode["detection"], mode["rpn"]) == (8, 4, 2, 64)
+    assert mode["remedy"] is None  # no canned plan: the monitor re-plans
+
+
+def test_unreleased_tray_is_the_more_specific_mode(runner: CliRunner) -> None:
+    result = runner.invoke(main, [
+        "check-predicates", str(SCENES / "91-failed-kittray-not-on-table.json"),
+        "--action", PUT_TRAY, "--phase", "post"])
+    assert result.exit_code == 1
+    assert "failure mode kit-tray-not-released of put-kit-tray" in result.output
+    assert "kit-tray-dropped" not in result.output  # the tray is still held: not dropped
+    assert "RPN 24" in result.output
+    assert "remedy: (put-kit-tray robot_1 kit_tray_1 work_table_1)" in result.output
+
+
+def test_good_step_names_no_failure(runner: CliRunner) -> None:
+    result = runner.invoke(main, ["check-predicates", str(SCENES / "06-after-put-part-b.json"),
+                                  "--action", PUT_B, "--phase", "post", "--json"])
+    assert result.exit_code == 0
+    assert json.loads(result.output)["failure_modes"] == []
+
+
+def test_shipped_failure_modes_cover_the_seed(knowledge: Knowledge) -> None:
+    modes = {m.name: m for m in knowledge.failure_modes}
+    for name in ("part-dropped", "parts-tray-empty", "parts-swapped", "kit-tray-missing"):
+        assert name in modes
+    assert modes["parts-tray-empty"].severity == 9  # seed Table 2: supply runs out, 8-9
+    assert 6 <= modes["parts-swapped"].severity <= 7  # seed Table 2: parts switched, 6-7
+    for m in modes.values():
+        assert m.rpn == m.severity * m.occurrence * m.detection
+
+
+def test_bad_failure_mode_rating_is_refused(tmp_path: Path, runner: CliRunner) -> None:
+    text = (ONTOLOGIES / "fmea.owl").read_text()
+    broken = text.replace(">8</fmea:hasFailureMode_Severity>", ">11</fmea:hasFailureMode_Severity>",
+                          1)
+    assert broken != text
+    (tmp_path / "fmea.owl").write_text(broken)
+    result = runner.invoke(main, [
+        "check-predicates", str(SCENES / "00-initial.json"),
+        "--ontology", str(ONTOLOGIES / "kitting.owl"), "--ontology", str(ONTOLOGIES / "soap.owl"),
+        "--ontology", str(tmp_path / "fmea.owl")])
+    assert result.exit_code == 2
+    assert "fmea.owl" in result.stderr and "from 1 to 10" in result.stderr

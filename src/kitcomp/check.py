@@ -17,6 +17,7 @@ from numpy.typing import NDArray
 from kitcomp.errors import ModelError
 from kitcomp.geometry import RCC8, Axis, Direction, bounds_arrays, describe, directions, gaps
 from kitcomp.geometry import relations as rcc8_relations
+from kitcomp.model.fmea import FailureMode
 from kitcomp.model.knowledge import Knowledge
 from kitcomp.model.problem import Compiled
 from kitcomp.model.scene import Scene
@@ -400,3 +401,45 @@ def init_from_scene(compiled: Compiled, ev: Evaluator) -> tuple[Compiled, dict[s
               "dropped": len({a for a in problem.init if a not in kept} - derived),
               "added": len(derived - set(problem.init))}
     return Compiled(compiled.domain, replace(problem, init=init)), counts
+
+
+@dataclass(frozen=True)
+class Diagnosis:
+    """A failure mode that the failed checks reveal, with its remedy bound to the action."""
+
+    mode: FailureMode
+    remedy: tuple[Atom, ...]
+
+    def to_json(self) -> dict[str, Any]:
+        """The JSON form used by `kitcomp check-predicates --json`."""
+        m = self.mode
+        return {
+            "name": m.name, "function": m.action, "phase": m.phase,
+            "description": m.description, "causes": list(m.causes), "effects": list(m.effects),
+            "severity": m.severity, "occurrence": m.occurrence, "detection": m.detection,
+            "rpn": m.rpn,
+            "remedy": [" ".join((s.predicate, *s.args)) for s in self.remedy] or None,
+        }
+
+
+def diagnose(knowledge: Knowledge, action_text: str, phase: str,
+             checks: list[Check]) -> list[Diagnosis]:
+    """The failure modes of the action whose revealing literals all failed.
+
+    When one revealed mode's literals include another's, only the more specific one is kept
+    (a tray still held explains "not on the table" better than "dropped" does).
+    """
+    call = parse_atom(action_text)
+    action = knowledge.domain.action(call.predicate)
+    binding = {p.name: a for p, a in zip(action.parameters, call.args, strict=True)}
+    failed = {(c.predicate, c.args, c.expected) for c in checks if not c.ok}
+    matched: list[tuple[FailureMode, frozenset[tuple[str, tuple[str, ...], bool]]]] = []
+    for mode in knowledge.failure_modes_of(action.name, phase):
+        ground = frozenset(
+            (lit.atom.predicate, tuple(binding[a] for a in lit.atom.args), lit.positive)
+            for lit in mode.revealed_by)
+        if ground and ground <= failed:
+            matched.append((mode, ground))
+    kept = [m for m, g in matched if not any(g < other for _, other in matched)]
+    kept.sort(key=lambda m: (-m.rpn, m.name))
+    return [Diagnosis(m, m.bound_remedy(binding)) for m in kept]

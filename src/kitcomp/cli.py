@@ -159,6 +159,22 @@ def _print_checks(checks: list[Any], explain: bool) -> None:
                + (f"; {len(failed)} fail" if failed else ""))
 
 
+def _print_diagnoses(diagnoses: list[Any], failed: bool) -> None:
+    if failed and not diagnoses:
+        click.echo("no known failure mode matches; re-plan from the scene")
+    for d in diagnoses:
+        m = d.mode
+        click.echo(f"failure mode {m.name} of {m.action}: {m.description}")
+        click.echo(f"    severity {m.severity}, occurrence {m.occurrence}, detection "
+                   f"{m.detection}, RPN {m.rpn}")
+        if m.causes:
+            click.echo(f"    causes: {'; '.join(m.causes)}")
+        if m.effects:
+            click.echo(f"    effects: {'; '.join(m.effects)}")
+        steps = "; ".join(f"({' '.join((s.predicate, *s.args))})" for s in d.remedy)
+        click.echo(f"    remedy: {steps}" if steps else "    remedy: none known; re-plan")
+
+
 @main.command("check-predicates")
 @click.argument("scene", type=click.Path(path_type=Path))
 @click.option("--action", "action", metavar='"NAME ARG ..."',
@@ -218,11 +234,13 @@ def check_predicates_command(scene: Path, action: str | None, phase: str,
         plot_scene(snapshot, shown, plot, label)
     spatial = [c for c in checks if c.holds is not None]
     all_hold = all(c.ok for c in spatial)
+    diagnoses = check.diagnose(knowledge, action, phase, checks) if action else []
     if as_json:
         doc: dict[str, Any] = {"scene": str(scene), "checks": [c.to_json() for c in checks],
                                "all_hold": all_hold}
         if action is not None:
-            doc.update(action=action, phase=phase)
+            doc.update(action=action, phase=phase,
+                       failure_modes=[d.to_json() for d in diagnoses])
         click.echo(json.dumps(doc, indent=2))
     elif listing:
         held = [c for c in checks if c.holds]
@@ -231,6 +249,7 @@ def check_predicates_command(scene: Path, action: str | None, phase: str,
         click.echo(f"{len(held)} of {len(checks)} spatial predicate bindings hold in {scene}")
     else:
         _print_checks(checks, explain)
+        _print_diagnoses(diagnoses, bool(action) and not all_hold)
     if not listing and not all_hold:
         sys.exit(EXIT_FAILED_CHECK)
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from importlib import resources
 from pathlib import Path
 
-ONTOLOGY_FILES = ("kitting.owl", "soap.owl")
+ONTOLOGY_FILES = ("kitting.owl", "soap.owl", "fmea.owl")
 
 
 def data_dir(kind: str) -> Path:
@@ -17,6 +17,6 @@ def data_dir(kind: str) -> Path:
 
 
 def default_ontologies() -> list[Path]:
-    """The shipped Kitting and SOAP ontologies."""
+    """The shipped Kitting, SOAP and FMEA ontologies."""
     folder = data_dir("ontologies")
     return [folder / name for name in ONTOLOGY_FILES]

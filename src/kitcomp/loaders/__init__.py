@@ -8,6 +8,7 @@ from pathlib import Path
 from kitcomp.errors import LoadError
 from kitcomp.loaders import vocab as v
 from kitcomp.loaders.actions import read_domain
+from kitcomp.loaders.fmea import read_failure_modes
 from kitcomp.loaders.graph import Graph, Lit, merge
 from kitcomp.loaders.instances import read_problem
 from kitcomp.loaders.registry import read_graph
@@ -82,7 +83,8 @@ def load_knowledge(ontologies: Sequence[str | Path] = ()) -> Knowledge:
 
 def _knowledge(schema: Schema, domain: Domain) -> Knowledge:
     classes = sorted((schema.kitting_class(c) for c in schema.kitting), key=lambda c: c.name)
-    return Knowledge(domain, read_spatial(schema), tuple(classes))
+    return Knowledge(domain, read_spatial(schema), tuple(classes),
+                     read_failure_modes(schema, domain))
 
 
 def _instance_paths(

@@ -126,11 +126,16 @@ def _variable(action: str, param: str) -> str:
     return name[len(prefix):] if name.startswith(prefix) else name.rsplit(".", 1)[-1]
 
 
+def parameter_table(schema: Schema, action: str) -> dict[str, occ.Binding]:
+    """Parameter IRI → its variable name and class, for the occurrences of `action`."""
+    return {p: occ.Binding(_variable(action, p), t) for t, p in _parameters(schema, action)}
+
+
 def read_action(schema: Schema, iri: str, negatives: Negatives) -> Action:
     """One soap:Action as a model Action."""
     graph = schema.graph
     params = _parameters(schema, iri)
-    table = {p: occ.Binding(_variable(iri, p), t) for t, p in params}
+    table = parameter_table(schema, iri)
     role = f"a parameter of action {local_name(iri)}"
     pre = _one(graph, iri, v.HAS_PRECONDITION)
     eff = _one(graph, iri, v.HAS_EFFECT)

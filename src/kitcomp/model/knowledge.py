@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from kitcomp.model.fmea import FailureMode
 from kitcomp.model.kitting import KittingClass
 from kitcomp.model.soap import Domain
 from kitcomp.model.spatial import SpatialModel
@@ -11,15 +12,20 @@ from kitcomp.model.spatial import SpatialModel
 
 @dataclass(frozen=True)
 class Knowledge:
-    """The planning domain, the spatial model and every Kitting class (sorted by name)."""
+    """The planning domain, the spatial model, every Kitting class and the failure modes."""
 
     domain: Domain
     spatial: SpatialModel
     classes: tuple[KittingClass, ...]
+    failure_modes: tuple[FailureMode, ...] = ()
     _parents: dict[str, str | None] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "_parents", {c.name: c.parent for c in self.classes})
+
+    def failure_modes_of(self, action: str, phase: str) -> tuple[FailureMode, ...]:
+        """The failure modes of `action` that show in `phase` ("pre" or "post")."""
+        return tuple(m for m in self.failure_modes if m.action == action and m.phase == phase)
 
     def class_names(self) -> set[str]:
         """Names of every Kitting class."""

@@ -1,0 +1,103 @@
+"""Failure modes read from the FMEA ontology (fmea.owl) into the model."""
+
+from __future__ import annotations
+
+from kitcomp.errors import ModelError
+from kitcomp.loaders import occurrences as occ
+from kitcomp.loaders import vocab as v
+from kitcomp.loaders.actions import Negatives, negative_assertions, parameter_table
+from kitcomp.loaders.graph import Lit, local_name
+from kitcomp.loaders.schema import Schema
+from kitcomp.model import Atom, Domain, Literal
+from kitcomp.model.fmea import FailureMode
+
+FMEA = "https://kitcomp.org/ontologies/fmea#"
+FAILURE_MODE = FMEA + "FailureMode"
+
+
+def _strings(schema: Schema, iri: str, name: str) -> list[str]:
+    values = schema.graph.objects(iri, FMEA + f"hasFailureMode_{name}")
+    return sorted(" ".join(str(x.value).split()) for x in values if isinstance(x, Lit))
+
+
+def _one_string(schema: Schema, iri: str, name: str, required: bool = True) -> str:
+    values = _strings(schema, iri, name)
+    if len(values) > 1 or (required and not values):
+        raise ModelError(f"failure mode has {len(values)} hasFailureMode_{name}; one needed",
+                         schema.where(iri))
+    return values[0] if values else ""
+
+
+def _rating(schema: Schema, iri: str, name: str) -> int:
+    value = occ.number(schema.graph, iri, FMEA + f"hasFailureMode_{name}",
+                       f"hasFailureMode_{name}")
+    if value != int(value) or not 1 <= value <= 10:
+        raise ModelError(f"hasFailureMode_{name} {value:g} is not a whole number from 1 to 10",
+                         schema.where(iri))
+    return int(value)
+
+
+def _revealing(schema: Schema, iri: str, action: str, phase: str,
+               negatives: Negatives) -> tuple[Literal, ...]:
+    graph = schema.graph
+    node_prop = (v.HAS_PRECONDITION, v.PRE_PREDICATE) if phase == "pre" else (
+        v.HAS_EFFECT, v.EFFECT_PREDICATE)
+    section = [str(s) for s in graph.objects(action, node_prop[0])]
+    positive = {str(o) for s in section for o in graph.objects(s, node_prop[1])}
+    negative = {o for s in section for o in negatives.get((s, node_prop[1]), [])}
+    table = parameter_table(schema, action)
+    role = f"a parameter of action {local_name(action)}"
+    found = []
+    for o in sorted(str(x) for x in graph.objects(iri, FMEA + "hasFailureMode_RevealedBy")):
+        if o not in positive | negative:
+            where = "precondition" if phase == "pre" else "effect"
+            raise ModelError(f"reveals by <{o}>, which is not in the {where} of "
+                             f"{local_name(action)}", schema.where(iri))
+        found.append(Literal(occ.atom(schema, graph, o, table, role), o in positive))
+    return tuple(found)
+
+
+def _remedy(text: str, domain: Domain, where: str) -> tuple[Atom, ...]:
+    steps = []
+    for part in (p.strip() for p in text.split(";")):
+        if not part:
+            continue
+        words = part.replace("(", " ").replace(")", " ").split()
+        names = {a.name for a in domain.actions}
+        if words[0] not in names:
+            raise ModelError(f"remedy step {part!r} names no action of the domain", where)
+        arity = len(domain.action(words[0]).parameters)
+        if len(words) - 1 != arity:
+            raise ModelError(f"remedy step {part!r}: {words[0]} takes {arity} arguments", where)
+        steps.append(Atom(words[0], tuple(words[1:])))
+    return tuple(steps)
+
+
+def read_failure_modes(schema: Schema, domain: Domain) -> tuple[FailureMode, ...]:
+    """Every FailureMode individual, sorted by name."""
+    graph = schema.graph
+    negatives = negative_assertions(graph)
+    modes = []
+    for iri in sorted(set(graph.instances(FAILURE_MODE))):
+        where = schema.where(iri)
+        actions = [str(a) for a in graph.objects(iri, FMEA + "hasFailureMode_Function")]
+        if len(actions) != 1 or v.ACTION not in graph.types(actions[0]):
+            raise ModelError("failure mode needs exactly one hasFailureMode_Function, an Action",
+                             where)
+        phase = _one_string(schema, iri, "Phase")
+        try:
+            modes.append(FailureMode(
+                name=local_name(iri), action=local_name(actions[0]), phase=phase,
+                description=_one_string(schema, iri, "Description"),
+                causes=tuple(_strings(schema, iri, "Cause")),
+                effects=tuple(_strings(schema, iri, "Effect")),
+                severity=_rating(schema, iri, "Severity"),
+                occurrence=_rating(schema, iri, "Occurrence"),
+                detection=_rating(schema, iri, "Detection"),
+                revealed_by=_revealing(schema, iri, actions[0], phase, negatives),
+                remedy=_remedy(_one_string(schema, iri, "Remedy", required=False), domain,
+                               where),
+            ))
+        except ValueError as e:
+            raise ModelError(str(e), where) from None
+    return tuple(modes)
