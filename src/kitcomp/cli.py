@@ -291,5 +291,52 @@ def relations_command(scene: Path, only: tuple[str, ...], as_json: bool) -> None
                    f"{signs}")
 
 
+@main.command("commands")
+@click.argument("plan_file", metavar="PLAN", type=click.Path(path_type=Path))
+@click.option("--scene", type=click.Path(path_type=Path), required=True,
+              help="Scene snapshot with the poses of the cell's objects.")
+@click.option("-o", "--out", "out", type=click.Path(path_type=Path),
+              help="Write the CRCL program (XML) here.")
+@click.option("--schema", type=click.Path(path_type=Path),
+              help="Validate the program against this CRCL schema (CRCLProgramInstance.xsd).")
+@click.option("--ontology", "ontologies", multiple=True, type=click.Path(path_type=Path),
+              help="Ontology file (repeatable; default: the shipped ones).")
+@_reported
+def commands_command(plan_file: Path, scene: Path, out: Path | None, schema: Path | None,
+                     ontologies: tuple[Path, ...]) -> None:
+    """Turn a plan (plan.txt or plan.json) into robot commands: a CRCL program.
+
+    Each action becomes the motions and gripper or tool-changer commands of its robot primitive
+    (soap:hasAction_Primitive), at the poses of the scene.
+    """
+    from kitcomp.commands import describe, plan_commands
+    from kitcomp.crcl import program_xml, validate_program
+    from kitcomp.fileio import write_bytes
+    from kitcomp.loaders import load_knowledge
+    from kitcomp.loaders.plan import read_plan
+    from kitcomp.loaders.scene import read_scene
+
+    knowledge = load_knowledge(ontologies)
+    steps = read_plan(plan_file)
+    commands = plan_commands(steps, read_scene(scene, knowledge.class_names()), knowledge)
+    xml = program_xml(commands)
+    if schema is not None:
+        errors = validate_program(xml, schema)
+        if errors:
+            raise KitcompError(f"the CRCL program does not validate: {errors[0]}", str(schema))
+    current = -1
+    for number, command in enumerate(commands, start=1):
+        if command.step != current and command.step:
+            click.echo(f"{command.step} {steps[command.step - 1].text()}")
+            current = command.step
+        if command.kind != "Message":
+            click.echo(f"    {number:>4} {describe(command)}")
+    if out is not None:
+        write_bytes(out, xml)
+        valid = ", valid against the schema" if schema is not None else ""
+        click.echo(f"{out}: CRCL program of {len(commands)} commands for {len(steps)} "
+                   f"plan steps{valid}")
+
+
 if __name__ == "__main__":
     main()

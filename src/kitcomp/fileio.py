@@ -32,3 +32,24 @@ def write_texts(out_dir: Path, texts: dict[str, str]) -> list[Path]:
             Path(tmp).unlink(missing_ok=True)
         raise EmitError(f"cannot write: {e.strerror}", str(out_dir)) from None
     return [final for _, final in staged]
+
+
+def write_bytes(path: Path, data: bytes) -> Path:
+    """Write `data` to `path` atomically (whole or not at all)."""
+    folder = path.parent if str(path.parent) else Path(".")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=folder)
+    except OSError as e:
+        raise EmitError(f"cannot write: {e.strerror}", str(path)) from None
+    umask = os.umask(0)
+    os.umask(umask)
+    try:
+        os.fchmod(fd, 0o666 & ~umask)
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+        os.replace(tmp, path)
+    except OSError as e:
+        Path(tmp).unlink(missing_ok=True)
+        raise EmitError(f"cannot write: {e.strerror}", str(path)) from None
+    return path

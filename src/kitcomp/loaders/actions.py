@@ -7,7 +7,7 @@ from collections import defaultdict
 from kitcomp.errors import ModelError
 from kitcomp.loaders import occurrences as occ
 from kitcomp.loaders import vocab as v
-from kitcomp.loaders.graph import Graph, local_name
+from kitcomp.loaders.graph import Graph, Lit, local_name
 from kitcomp.loaders.schema import Schema, comment_of
 from kitcomp.model import (
     Action,
@@ -18,7 +18,7 @@ from kitcomp.model import (
     NumericEffect,
     Parameter,
 )
-from kitcomp.model.soap import UPDATES, condition_key, effect_key
+from kitcomp.model.soap import PRIMITIVES, UPDATES, condition_key, effect_key
 
 Negatives = dict[tuple[str, str], list[str]]
 
@@ -162,9 +162,24 @@ def read_action(schema: Schema, iri: str, negatives: Negatives) -> Action:
             effect=tuple(sorted(set(effects), key=effect_key)),
             iri=iri,
             comment=schema.comments.get(iri) or comment_of(graph, iri),
+            primitive=_primitive(graph, iri, {table[p].name for _, p in params}),
         )
     except ValueError as e:
         raise ModelError(str(e), occ.where(graph, iri)) from None
+
+
+def _primitive(graph: Graph, iri: str, variables: set[str]) -> str:
+    values = [" ".join(str(o.value).split()) for o in graph.objects(iri, v.ACTION_PRIMITIVE)
+              if isinstance(o, Lit)]
+    if not values:
+        return ""
+    words = values[0].split()
+    if len(values) > 1 or not words or words[0] not in PRIMITIVES or (
+            words[0] != "none" and (len(words) != 2 or words[1] not in variables)):
+        raise ModelError(f"hasAction_Primitive {values[0]!r} must be one of "
+                         f"{', '.join(PRIMITIVES)} followed by one of the action's parameters "
+                         "(or just 'none')", occ.where(graph, iri))
+    return values[0]
 
 
 def _only_known(graph: Graph, node: str, allowed: set[str], label: str) -> None:

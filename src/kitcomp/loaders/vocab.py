@@ -26,6 +26,7 @@ HAS_PRECONDITION = SOAP + "hasAction_Precondition"
 HAS_EFFECT = SOAP + "hasAction_Effect"
 HAS_PARAMETER = SOAP + "hasParameterList_Parameter"
 PARAMETER_POSITION = SOAP + "hasParameter_Position"
+ACTION_PRIMITIVE = SOAP + "hasAction_Primitive"
 
 PRE_PREDICATE = SOAP + "hasPrecondition_Predicate"
 PRE_FUNCTION_BOOL = SOAP + "hasPrecondition_FunctionBool"

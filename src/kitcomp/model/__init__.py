@@ -1,6 +1,7 @@
 """The typed model: frozen values, the only thing that crosses module borders."""
 
 from kitcomp.model.kitting import KittingClass, KittingObject
+from kitcomp.model.plan import PlanResult, PlanStep, Status
 from kitcomp.model.problem import Compiled, Problem
 from kitcomp.model.soap import (
     MAX_PREDICATE_ARITY,
@@ -34,6 +35,9 @@ __all__ = [
     "Literal",
     "NumericEffect",
     "Parameter",
+    "PlanResult",
+    "PlanStep",
     "PredicateDef",
     "Problem",
+    "Status",
 ]

@@ -10,6 +10,7 @@ from kitcomp.model.kitting import KittingClass
 
 COMPARATORS = ("<", "<=", "=", ">=", ">")
 UPDATES = ("assign", "decrease", "increase")
+PRIMITIVES = ("pick", "place", "tool-on", "tool-off", "look", "none")
 MAX_PREDICATE_ARITY = 2
 
 
@@ -115,6 +116,8 @@ class Action:
     effect: tuple[EffectItem, ...]
     iri: str = field(default="", compare=False)
     comment: str = field(default="", compare=False)
+    #: The robot primitive and the parameter it acts on, e.g. "pick part" (soap.owl annotation).
+    primitive: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
         names = [p.name for p in self.parameters]

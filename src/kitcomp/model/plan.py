@@ -1,0 +1,91 @@
+"""Plans: the steps a planner returns, named as the ontology names them, and the outcome of a run.
+
+A `PlanResult` has one of four statuses: "solved" (a plan, checked by unified-planning's validator
+against the compiled problem), "unsolvable" (the planner proved there is no plan), "timeout" (the
+time limit was hit before either) and "error" (anything else; `message` says what).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Literal
+
+Status = Literal["solved", "unsolvable", "timeout", "error"]
+STATUSES: tuple[Status, ...] = ("solved", "unsolvable", "timeout", "error")
+TIME_KEYS = ("compile", "plan", "validate")
+
+
+@dataclass(frozen=True, order=True)
+class PlanStep:
+    """One ground action of a plan: the action's name and its arguments (individual names)."""
+
+    action: str
+    args: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        if not self.action:
+            raise ValueError("a plan step needs an action name")
+        object.__setattr__(self, "args", tuple(self.args))
+
+    def text(self) -> str:
+        """The step as PDDL prints it: `(take-part robot_1 part_a_1 ...)`."""
+        return f"({' '.join((self.action, *self.args))})"
+
+    def to_json(self) -> dict[str, object]:
+        """`{"action": ..., "args": [...]}`."""
+        return {"action": self.action, "args": list(self.args)}
+
+
+@dataclass(frozen=True)
+class PlanResult:
+    """The outcome of one planner run.
+
+    `steps` is empty unless `status` is "solved". `times` maps "compile", "plan" and "validate" to
+    seconds (read-only). `configuration` is the planner configuration that was run.
+    """
+
+    status: Status
+    steps: tuple[PlanStep, ...] = ()
+    planner: str = ""
+    configuration: str = ""
+    times: Mapping[str, float] = field(default_factory=dict, hash=False)
+    message: str = ""
+
+    def __post_init__(self) -> None:
+        if self.status not in STATUSES:
+            raise ValueError(f"unknown plan status {self.status!r}")
+        object.__setattr__(self, "steps", tuple(self.steps))
+        if self.status != "solved" and self.steps:
+            raise ValueError(f"a {self.status} result carries no plan")
+        times = {key: 0.0 for key in TIME_KEYS}
+        times.update({str(k): float(v) for k, v in self.times.items()})
+        object.__setattr__(self, "times", MappingProxyType(times))
+
+    @property
+    def solved(self) -> bool:
+        """Whether the result holds a validated plan."""
+        return self.status == "solved"
+
+    def __len__(self) -> int:
+        return len(self.steps)
+
+    def text(self) -> str:
+        """The plan as numbered lines, as in seed Figure 3: `1 (attach-eff robot_1 ...)`.
+
+        Empty when there is no plan.
+        """
+        return "".join(f"{i} {step.text()}\n" for i, step in enumerate(self.steps, start=1))
+
+    def to_json(self) -> dict[str, object]:
+        """A JSON-ready dict: status, plan (steps as {action, args}), planner, configuration,
+        times (seconds) and message."""
+        return {
+            "status": self.status,
+            "plan": [step.to_json() for step in self.steps],
+            "planner": self.planner,
+            "configuration": self.configuration,
+            "times": {key: round(value, 6) for key, value in self.times.items()},
+            "message": self.message,
+        }
