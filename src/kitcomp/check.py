@@ -288,6 +288,9 @@ def check_literal(ev: Evaluator, lit: Literal, explain: bool) -> Check:
     """Evaluate one literal of a precondition, effect or query."""
     atom = lit.atom
     _require_objects(ev, atom)
+    if isinstance(lit, Unobservable):
+        return Check(atom.predicate, atom.args, lit.positive, None, False,
+                     "bookkeeping of the plan: no snapshot can show it")
     value = ev.holds(atom.predicate, atom.args)
     if value is None:
         return Check(atom.predicate, atom.args, lit.positive, None, False,
@@ -335,7 +338,10 @@ def parse_atom(text: str) -> Atom:
 
 
 def action_literals(knowledge: Knowledge, text: str, phase: str) -> list[Literal]:
-    """The precondition (phase "pre") or effect ("post") literals of a ground action."""
+    """The precondition (phase "pre") or effect ("post") literals of a ground action.
+
+    Literals the ontology marks as not observable (bookkeeping) come back as `Unobservable`.
+    """
     call = parse_atom(text)
     names = [a.name for a in knowledge.domain.actions]
     if call.predicate not in names:
@@ -347,8 +353,15 @@ def action_literals(knowledge: Knowledge, text: str, phase: str) -> list[Literal
                          f"({params}), not {len(call.args)}")
     binding = {p.name: a for p, a in zip(action.parameters, call.args, strict=True)}
     items = action.precondition if phase == "pre" else action.effect
-    return [Literal(Atom(i.atom.predicate, tuple(binding[v] for v in i.atom.args)), i.positive)
+    hidden = set(action.unobservable)
+    return [(Unobservable if i in hidden else Literal)(
+                Atom(i.atom.predicate, tuple(binding[v] for v in i.atom.args)), i.positive)
             for i in items if isinstance(i, Literal)]
+
+
+@dataclass(frozen=True, order=True)
+class Unobservable(Literal):
+    """A literal the ontology marks as bookkeeping: reported, never evaluated on a scene."""
 
 
 def check_types(ev: Evaluator, literals: list[Literal]) -> None:

@@ -146,7 +146,7 @@ def _print_checks(checks: list[Any], explain: bool) -> None:
 
     for c in checks:
         status = "  -  " if c.holds is None else " ok  " if c.ok else "FAIL "
-        note = "not spatial" if c.holds is None else ("" if c.ok else
+        note = c.explanation.split(":")[0] if c.holds is None else ("" if c.ok else
                f"expected {'true' if c.expected else 'false'}, is {str(c.holds).lower()}")
         click.echo(f"{status}{_literal_text(c):<60} {note}".rstrip())
         if explain and c.detail:

@@ -81,17 +81,29 @@ def _down_and_up(at: tuple[float, float, float], step: int, middle: list[Command
             *middle, Command("MoveTo", step, above, straight=True)]
 
 
-def _place_point(cell: _Cell, dest: SceneObject,
-                 held: SceneObject | None) -> tuple[float, float, float]:
+def is_container(knowledge: Knowledge, o: SceneObject) -> bool:
+    """Whether things are put into `o` (a kit, a box, a tray) rather than onto it."""
+    return any(knowledge.is_subclass(o.cls, c) for c in CONTAINERS)
+
+
+def place_point(knowledge: Knowledge, dest: SceneObject, height: float,
+                slot: int) -> tuple[float, float, float]:
+    """Where the tool point (the top of a held object `height` tall) goes to set it down on or in
+    `dest`; the `slot`-th thing put into a container goes to its own place."""
     x, y, _ = _top(dest)
-    height = (held.hi[2] - held.lo[2]) if held is not None else 0.0
-    if any(cell.knowledge.is_subclass(dest.cls, c) for c in CONTAINERS):
-        n = cell.placed[dest.name]
-        cell.placed[dest.name] += 1
-        x += ((n % 3) - 1) * SLOT[0]
-        y += ((n // 3) % 3 - 1) * SLOT[1]
+    if is_container(knowledge, dest):
+        x += ((slot % 3) - 1) * SLOT[0]
+        y += ((slot // 3) % 3 - 1) * SLOT[1]
         return (x, y, dest.lo[2] + height)
     return (x, y, dest.hi[2] + height)
+
+
+def _place_point(cell: _Cell, dest: SceneObject,
+                 held: SceneObject | None) -> tuple[float, float, float]:
+    height = (held.hi[2] - held.lo[2]) if held is not None else 0.0
+    slot = cell.placed[dest.name]
+    cell.placed[dest.name] += 1
+    return place_point(cell.knowledge, dest, height, slot)
 
 
 def _step_commands(cell: _Cell, step: PlanStep, number: int) -> list[Command]:

@@ -163,9 +163,27 @@ def read_action(schema: Schema, iri: str, negatives: Negatives) -> Action:
             iri=iri,
             comment=schema.comments.get(iri) or comment_of(graph, iri),
             primitive=_primitive(graph, iri, {table[p].name for _, p in params}),
+            unobservable=_unobservable(schema, (pre, eff), negatives, table, role),
         )
     except ValueError as e:
         raise ModelError(str(e), occ.where(graph, iri)) from None
+
+
+def _unobservable(
+    schema: Schema, sections: tuple[str, str], negatives: Negatives,
+    table: dict[str, occ.Binding], role: str,
+) -> tuple[Literal, ...]:
+    """The literals whose occurrence is marked isNotObservable."""
+    graph = schema.graph
+    found = []
+    for node, prop in zip(sections, (v.PRE_PREDICATE, v.EFFECT_PREDICATE), strict=True):
+        links = [(str(o), True) for o in graph.objects(node, prop)]
+        links += [(o, False) for o in negatives.get((node, prop), [])]
+        for o, positive in links:
+            marks = [m for m in graph.objects(o, v.NOT_OBSERVABLE) if isinstance(m, Lit)]
+            if any(m.value is True or str(m.value).lower() == "true" for m in marks):
+                found.append(Literal(occ.atom(schema, graph, o, table, role), positive))
+    return tuple(sorted(found))
 
 
 def _primitive(graph: Graph, iri: str, variables: set[str]) -> str:

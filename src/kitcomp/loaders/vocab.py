@@ -27,6 +27,7 @@ HAS_EFFECT = SOAP + "hasAction_Effect"
 HAS_PARAMETER = SOAP + "hasParameterList_Parameter"
 PARAMETER_POSITION = SOAP + "hasParameter_Position"
 ACTION_PRIMITIVE = SOAP + "hasAction_Primitive"
+NOT_OBSERVABLE = SOAP + "isNotObservable"
 
 PRE_PREDICATE = SOAP + "hasPrecondition_Predicate"
 PRE_FUNCTION_BOOL = SOAP + "hasPrecondition_FunctionBool"

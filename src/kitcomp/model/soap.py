@@ -118,6 +118,8 @@ class Action:
     comment: str = field(default="", compare=False)
     #: The robot primitive and the parameter it acts on, e.g. "pick part" (soap.owl annotation).
     primitive: str = field(default="", compare=False)
+    #: Literals of the precondition or effect that are bookkeeping no snapshot can show.
+    unobservable: tuple[Literal, ...] = field(default=(), compare=False)
 
     def __post_init__(self) -> None:
         names = [p.name for p in self.parameters]

@@ -1,0 +1,71 @@
+"""The twin: a dry run of the whole a2b2c1 plan keeps every spatial condition true, step by step."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from kitcomp.check import Evaluator, action_literals, diagnose, run_checks
+from kitcomp.loaders import load_knowledge
+from kitcomp.loaders.plan import read_plan
+from kitcomp.loaders.scene import parse_scene, read_scene
+from kitcomp.model.knowledge import Knowledge
+from kitcomp.simulate import Twin, scene_json
+
+from .conftest import EXAMPLE
+
+PLAN = Path(__file__).parent / "data" / "a2b2c1-plan.txt"
+
+
+@pytest.fixture(scope="module")
+def knowledge() -> Knowledge:
+    return load_knowledge()
+
+
+def _failures(knowledge: Knowledge, twin: Twin, text: str, phase: str) -> list[tuple]:
+    checks = run_checks(Evaluator(knowledge, twin.scene), action_literals(knowledge, text, phase),
+                        False)
+    return [(c.predicate, c.args, c.expected) for c in checks if not c.ok]
+
+
+def test_every_step_of_the_plan_checks_out_in_the_twin(knowledge: Knowledge) -> None:
+    twin = Twin(read_scene(EXAMPLE / "scenes" / "00-initial.json", knowledge.class_names()),
+                knowledge)
+    for step in read_plan(PLAN):
+        text = " ".join((step.action, *step.args))
+        assert _failures(knowledge, twin, text, "pre") == [], f"before {text}"
+        twin.step(step)
+        assert _failures(knowledge, twin, text, "post") == [], f"after {text}"
+    ev = Evaluator(knowledge, twin.scene)
+    assert ev.holds("kit-location-lbwk", ("kit_a2b2c1", "finished_kit_receiver"))
+    for part in ("part_a_1", "part_a_2", "part_b_1", "part_b_2", "part_c_1"):
+        assert ev.holds("part-location-kit", (part, "kit_a2b2c1")), part
+
+
+def test_a_dropped_part_is_detected_and_named(knowledge: Knowledge) -> None:
+    twin = Twin(read_scene(EXAMPLE / "scenes" / "00-initial.json", knowledge.class_names()),
+                knowledge)
+    steps = read_plan(PLAN)
+    for step in steps[:8]:
+        twin.step(step)
+    put = steps[8]
+    twin.step(put, failure="drop")
+    text = " ".join((put.action, *put.args))
+    failed = _failures(knowledge, twin, text, "post")
+    assert failed == [("part-location-kit", ("part_b_1", "kit_a2b2c1"), True)]
+    checks = run_checks(Evaluator(knowledge, twin.scene), action_literals(knowledge, text, "post"),
+                        False)
+    assert [d.mode.name for d in diagnose(knowledge, text, "post", checks)] == ["part-dropped"]
+
+
+def test_snapshots_of_the_twin_read_back_the_same(knowledge: Knowledge) -> None:
+    import json
+
+    twin = Twin(read_scene(EXAMPLE / "scenes" / "00-initial.json", knowledge.class_names()),
+                knowledge)
+    for step in read_plan(PLAN)[:3]:
+        twin.step(step)
+    again = parse_scene(json.dumps(scene_json(twin.scene)), "twin.json")
+    for a, b in zip(twin.scene.objects, again.objects, strict=True):
+        assert a.name == b.name and a.lo == pytest.approx(b.lo) and a.hi == pytest.approx(b.hi)
