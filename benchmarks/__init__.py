@@ -1,0 +1,1 @@
+"""Benchmarks: `python -m benchmarks.compile`, `python -m benchmarks.plan`; tables in results/."""
