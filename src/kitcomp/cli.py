@@ -1,8 +1,9 @@
 """The kitcomp command line. The only module that prints or exits.
 
-Exit status: 0 success; 1 a checked predicate does not hold; 2 bad input (one line on stderr:
-where, and what is wrong); 3 an internal error (a bug: please report it; KITCOMP_DEBUG=1 shows
-the traceback).
+Exit status: 0 success; 1 a checked predicate does not hold (check-predicates) or the goal is
+proven unsolvable (plan); 2 bad input (one line on stderr: where, and what is wrong); 3 an
+internal error (a bug: please report it; KITCOMP_DEBUG=1 shows the traceback); 4 the planner timed
+out; 5 the planner failed.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ import os
 import sys
 import time
 from collections.abc import Callable
+from dataclasses import replace
 from functools import wraps
 from pathlib import Path
 from typing import Any, TypeVar
@@ -93,9 +95,8 @@ def compile_command(paths: tuple[Path, ...], init: Path | None, goal: Path | Non
     model, knowledge = load_cell_and_knowledge(cell, ontologies, init, goal)
     if scene is not None:
         from kitcomp.check import Evaluator, init_from_scene
-        from kitcomp.loaders.scene import read_scene
 
-        ev = Evaluator(knowledge, read_scene(scene, knowledge.class_names()))
+        ev = Evaluator(knowledge, _read_scene(scene, knowledge.class_names()))
         model, counts = init_from_scene(model, ev)
         click.echo(f"{scene}: {counts['from_scene']} spatial facts from the scene "
                    f"({counts['added']} not in the init file, {counts['dropped']} of the init "
@@ -107,6 +108,109 @@ def compile_command(paths: tuple[Path, ...], init: Path | None, goal: Path | Non
     click.echo(f"{problem_path}: {len(p.objects)} objects, {len(p.init)} facts, "
                f"{len(p.values)} numeric values, {len(p.goal)} goal conditions "
                f"({time.perf_counter() - started:.2f} s)")
+
+
+PLAN_EXIT = {"solved": 0, "unsolvable": 1, "timeout": 4, "error": 5}
+
+
+@main.command("plan")
+@click.argument("paths", nargs=-1, type=click.Path(path_type=Path))
+@click.option("--init", "init", type=click.Path(path_type=Path), help="Init instance file.")
+@click.option("--goal", "goal", type=click.Path(path_type=Path), help="Goal instance file.")
+@click.option("--domain", "domain_file", type=click.Path(path_type=Path),
+              help="Plan this PDDL domain (with --problem) instead of ontologies.")
+@click.option("--problem", "problem_file", type=click.Path(path_type=Path),
+              help="PDDL problem for --domain.")
+@click.option("--planner", default="enhsp", show_default=True,
+              help="A unified-planning oneshot engine (enhsp, enhsp-opt, ... if installed).")
+@click.option("--configuration", "configuration", default=None,
+              help="Planner configuration: an ENHSP preset such as sat-hmrphj, or flags.")
+@click.option("--formulation", type=click.Choice(["lifted", "faithful"]), default="lifted",
+              show_default=True,
+              help="lifted: plan with interchangeable parts counted, then bind concrete parts "
+                   "and validate against the per-part problem; faithful: the per-part problem.")
+@click.option("--timeout", type=click.FloatRange(min=0, min_open=True), default=None,
+              help="Seconds the planner may run.")
+@click.option("-o", "--out", "out", type=click.Path(path_type=Path),
+              help="Also write plan.txt, plan.json, domain.pddl and problem.pddl here.")
+@click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
+@_reported
+def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
+                 domain_file: Path | None, problem_file: Path | None, planner: str,
+                 configuration: str | None, formulation: str, timeout: float | None,
+                 out: Path | None, as_json: bool) -> None:
+    """Compile and plan: print a validated plan of high-level actions (seed Figure 3).
+
+    Exit status: 0 solved (the plan was validated), 1 proven unsolvable, 2 bad input,
+    4 time-out, 5 planner error.
+
+    \b
+      kitcomp plan examples/a2b2c1
+      kitcomp plan examples/a2b2c1 -o build/a2b2c1 --json
+      kitcomp plan --domain d.pddl --problem p.pddl
+    """
+    import json
+
+    from kitcomp import planning
+
+    if (domain_file is None) != (problem_file is None):
+        raise KitcompError("--domain and --problem go together")
+    if domain_file is not None and problem_file is not None:
+        if paths or init or goal:
+            raise KitcompError("give either ontology files / a cell, or --domain and --problem")
+        result = planning.plan_pddl(domain_file, problem_file, planner, configuration, timeout)
+        model = None
+    else:
+        from kitcomp.api import load
+
+        started = time.perf_counter()
+        cell, ontologies = _split_paths(paths)
+        model = load(cell, ontologies=ontologies, init=init, goal=goal)
+        compile_seconds = time.perf_counter() - started
+        result = planning.plan(model, planner, configuration, timeout,
+                               formulation=formulation)  # type: ignore[arg-type]
+        times = dict(result.times)
+        times["compile"] = times.get("compile", 0.0) + compile_seconds
+        result = replace(result, times=times)
+    if out is not None:
+        _write_plan(out, result, model)
+    if as_json:
+        doc = result.to_json()
+        times = dict(doc["times"])  # type: ignore[call-overload]
+        times["total"] = round(sum(times.values()), 6)
+        doc["times"] = times
+        click.echo(json.dumps(doc, indent=2))
+    else:
+        click.echo(result.text(), nl=False)
+    click.echo(_plan_summary(result), err=True)
+    sys.exit(PLAN_EXIT[result.status])
+
+
+def _plan_summary(result: Any) -> str:
+    t = result.times
+    timing = ", ".join(f"{k} {t[k]:.2f} s" for k in ("compile", "plan", "validate") if k in t)
+    config = f" {result.configuration}" if result.configuration else ""
+    if result.status == "solved":
+        head = f"solved: {len(result.steps)} steps, validated"
+    else:
+        head = result.status + (f": {result.message}" if result.message else "")
+    return f"kitcomp: {head} ({result.planner}{config}; {timing})"
+
+
+def _write_plan(out: Path, result: Any, model: Any) -> None:
+    import json
+
+    from kitcomp.fileio import write_texts
+
+    texts = {"plan.txt": result.text(), "plan.json": json.dumps(result.to_json(), indent=2) + "\n"}
+    if model is not None:
+        from kitcomp.pddl.emit import domain_text, problem_text
+        from kitcomp.pddl.names import Names
+
+        names = Names(model)
+        texts["domain.pddl"] = domain_text(model, names)
+        texts["problem.pddl"] = problem_text(model, names)
+    write_texts(out, texts)
 
 
 @main.command("generate")
@@ -209,11 +313,10 @@ def check_predicates_command(scene: Path, action: str | None, phase: str,
 
     from kitcomp import check
     from kitcomp.loaders import load_knowledge
-    from kitcomp.loaders.scene import read_scene
     from kitcomp.model import Literal
 
     knowledge = load_knowledge(ontologies)
-    snapshot = read_scene(scene, knowledge.class_names())
+    snapshot = _read_scene(scene, knowledge.class_names())
     ev = check.Evaluator(knowledge, snapshot)
     listing = action is None and not predicates
     literals: list[Literal] = []
@@ -264,9 +367,8 @@ def relations_command(scene: Path, only: tuple[str, ...], as_json: bool) -> None
     import json
 
     from kitcomp.geometry import RCC8, Direction, bounds_arrays, directions, relations
-    from kitcomp.loaders.scene import read_scene
 
-    snapshot = read_scene(scene)
+    snapshot = _read_scene(scene)
     for name in only:
         if name not in snapshot.names:
             raise LoadError(f"no object {name!r} in the scene", str(scene))
@@ -314,11 +416,10 @@ def commands_command(plan_file: Path, scene: Path, out: Path | None, schema: Pat
     from kitcomp.fileio import write_bytes
     from kitcomp.loaders import load_knowledge
     from kitcomp.loaders.plan import read_plan
-    from kitcomp.loaders.scene import read_scene
 
     knowledge = load_knowledge(ontologies)
     steps = read_plan(plan_file)
-    commands = plan_commands(steps, read_scene(scene, knowledge.class_names()), knowledge)
+    commands = plan_commands(steps, _read_scene(scene, knowledge.class_names()), knowledge)
     xml = program_xml(commands)
     if schema is not None:
         errors = validate_program(xml, schema)
@@ -336,6 +437,76 @@ def commands_command(plan_file: Path, scene: Path, out: Path | None, schema: Pat
         valid = ", valid against the schema" if schema is not None else ""
         click.echo(f"{out}: CRCL program of {len(commands)} commands for {len(steps)} "
                    f"plan steps{valid}")
+
+
+def _read_scene(path: Path, known_classes: set[str] | None = None) -> Any:
+    """A scene.json or workstation XML file as a Scene; its warnings go to stderr."""
+    from kitcomp.loaders.scene import read_any_scene
+
+    snapshot, warnings = read_any_scene(path, known_classes)
+    for warning in warnings:
+        click.echo(f"kitcomp: warning: {warning}", err=True)
+    return snapshot
+
+
+@main.command("check-models")
+@click.option("--owl", "owl", type=click.Path(path_type=Path),
+              help="Kitting ontology (default: the shipped ontologies/kitting.owl).")
+@click.option("--xsd", "xsd", type=click.Path(path_type=Path),
+              help="Kitting XML Schema (default: the shipped schemas/kitting.xsd).")
+@_reported
+def check_models_command(owl: Path | None, xsd: Path | None) -> None:
+    """Compare the Kitting ontology (OWL) with its XML Schema twin.
+
+    Classes map to complexTypes named <Class>Type, OWL properties has<Class>_<Attribute> to
+    elements <Attribute> (or <Attribute>Name, a reference by Name) of that type; functional
+    properties to maxOccurs 1, cardinality restrictions to minOccurs. Lists every class or
+    attribute in one model and not the other, or with another parent, type or cardinality.
+    Exit status 0 when the two agree, 1 when a difference is listed.
+    """
+    from kitcomp.models_check import compare_models
+
+    report = compare_models(owl, xsd)
+    for difference in report.differences:
+        click.echo(difference)
+    click.echo(report.summary())
+    if report.differences:
+        sys.exit(EXIT_FAILED_CHECK)
+
+
+@main.command("convert")
+@click.argument("source", type=click.Path(path_type=Path))
+@click.option("-o", "--out", "out", type=click.Path(path_type=Path), required=True,
+              help="File to write (or a folder: the source's name with the new suffix).")
+@click.option("--to", "to", type=click.Choice(["xml", "owl", "scene"]),
+              help="Format to write (default: from the output's suffix, else the other one of "
+                   "OWL and XML).")
+@click.option("--ontology", "ontologies", multiple=True, type=click.Path(path_type=Path),
+              help="Ontology file (repeatable; default: the shipped Kitting and SOAP).")
+@_reported
+def convert_command(source: Path, out: Path, to: str | None,
+                    ontologies: tuple[Path, ...]) -> None:
+    """Write an instance file in the other format: OWL <-> XML, or XML -> scene.json.
+
+    \b
+      kitcomp convert examples/a2b2c1/init.owl -o init.xml
+      kitcomp convert examples/a2b2c1/xml/goal.xml -o goal.owl
+      kitcomp convert examples/a2b2c1/workstation.xml -o scene.json
+    """
+    from kitcomp.convert import convert, target_format
+    from kitcomp.fileio import write_texts
+
+    if not source.exists():
+        raise LoadError("no such file", str(source))
+    fmt = target_format(source, out, to)
+    if out.is_dir():
+        out = out / (source.stem + {"xml": ".xml", "owl": ".owl", "scene": ".json"}[fmt])
+    text, warnings = convert(source, fmt, ontologies)
+    for warning in warnings:
+        click.echo(f"kitcomp: warning: {warning}", err=True)
+    written = write_texts(out.parent, {out.name: text})[0]
+    label = {"xml": "kitcomp XML", "owl": "OWL/XML", "scene": "scene snapshot (JSON)"}[fmt]
+    click.echo(f"{written}: {label}, from {source}")
 
 
 if __name__ == "__main__":

@@ -21,7 +21,7 @@ from kitcomp.resources import default_ontologies
 __all__ = ["find_cell_files", "load_cell", "load_cell_and_knowledge", "load_knowledge",
            "read_graph"]
 
-INSTANCE_SUFFIXES = (".owl", ".rdf", ".owx", ".ofn", ".ttl", ".nt")
+INSTANCE_SUFFIXES = (".owl", ".rdf", ".owx", ".ofn", ".ttl", ".nt", ".xml")
 DEFAULT_DOMAIN = "kitting-domain"
 DEFAULT_PROBLEM = "kitting-problem"
 

@@ -3,7 +3,8 @@
 RDF/XML and N-Triples go straight to owlready2's compiled parser. The rarer syntaxes are first
 turned into one of those by the library that reads them best: Turtle by rdflib, OWL functional
 syntax and OWL/XML by py-horned-owl (owlready2's own OWL/XML reader drops negative property
-assertions, which SOAP effects need).
+assertions, which SOAP effects need). XML instance files in the kitcomp schemas (kitxml) are
+validated and turned into triples by kitcomp.loaders.xml.
 """
 
 from __future__ import annotations
@@ -27,6 +28,10 @@ def read_graph(path: Path, blank_prefix: str = "b") -> Graph:
     data = read_bytes(path)
     syntax = detect(data, path)
     source = str(path)
+    if syntax == "kitxml":
+        from kitcomp.loaders.xml import read_instance
+
+        return read_instance(data, path, blank_prefix)
     if syntax in ("rdfxml", "owlxml"):
         check_xml_safety(data, path)
     if syntax in _CONVERTERS:

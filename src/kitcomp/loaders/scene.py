@@ -1,11 +1,13 @@
-"""Scene snapshots (JSON) -> `kitcomp.model.scene.Scene`.
+"""Scene snapshots (JSON, or a kitting workstation XML file) -> `kitcomp.model.scene.Scene`.
 
 The file is checked against schemas/scene.schema.json (JSON Schema draft 2020-12), then
 semantically: finite numbers, unit orthogonal axes, positive sizes, unique names, known classes
 (when the Kitting classes are given), references that exist and do not form a cycle, mesh files
 that exist and are not too large. Every error is one LoadError (the file cannot be read as a scene)
 or ModelError (it reads, but describes an impossible scene) whose `where` names the file, the JSON
-path and, inside an object, the object's name.
+path and, inside an object, the object's name. An XML workstation file is turned into the same
+document by kitcomp.loaders.xmlscene and checked by the same code (`scene_from_doc`), its errors
+naming lines of the XML file instead of JSON paths.
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ import importlib
 import io
 import json
 import math
-from collections.abc import Iterator, Set
+from collections.abc import Callable, Iterator, Set
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -50,6 +52,10 @@ class _Spec:
     shape: Shape
 
 
+#: Where a JSON path of a scene document lies in its file: (path, object name) -> location.
+Locator = Callable[[str, str | None], str]
+
+
 @dataclass(frozen=True)
 class _Ctx:
     """What every check needs to say where it failed."""
@@ -58,8 +64,11 @@ class _Ctx:
     base_dir: Path
     known_classes: Set[str] | None
     max_mesh_bytes: int
+    locate: Locator | None = None
 
     def where(self, path: str, name: str | None = None) -> str:
+        if self.locate is not None:
+            return self.locate(path, name)
         return f"{self.source} {path}" + (f" (object {name})" if name else "")
 
 
@@ -84,6 +93,31 @@ def read_scene(
     return parse_scene(text, str(p), p.parent, known_classes, max_mesh_bytes=max_mesh_bytes)
 
 
+def read_any_scene(
+    path: str | Path,
+    known_classes: Set[str] | None = None,
+    *,
+    max_bytes: int = MAX_SCENE_BYTES,
+    max_mesh_bytes: int = MAX_MESH_BYTES,
+) -> tuple[Scene, tuple[str, ...]]:
+    """The scene in `path`, a scene.json or a kitting workstation XML file (told by content).
+
+    Returns the scene and the warnings to show the user (one line each): an XML file outside the
+    kitcomp namespace is read by element names without being validated, and says so.
+    """
+    p = Path(path)
+    data = read_bytes(p, max_bytes)
+    if data.lstrip(b"\xef\xbb\xbf \t\r\n").startswith(b"<"):
+        from kitcomp.loaders.xmlscene import read_xml_scene
+
+        return read_xml_scene(data, p, known_classes, max_mesh_bytes=max_mesh_bytes)
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as e:
+        raise LoadError(f"not UTF-8 text (byte {e.start})", str(p)) from None
+    return parse_scene(text, str(p), p.parent, known_classes, max_mesh_bytes=max_mesh_bytes), ()
+
+
 def parse_scene(
     text: str,
     source: str = "<scene>",
@@ -93,8 +127,25 @@ def parse_scene(
     max_mesh_bytes: int = MAX_MESH_BYTES,
 ) -> Scene:
     """The scene in JSON `text`; `source` names it in errors, `base_dir` anchors mesh files."""
-    ctx = _Ctx(source, base_dir or Path.cwd(), known_classes, max_mesh_bytes)
     doc = _parse_json(text, source)
+    return scene_from_doc(doc, source, base_dir, known_classes, max_mesh_bytes=max_mesh_bytes)
+
+
+def scene_from_doc(
+    doc: Any,
+    source: str,
+    base_dir: Path | None = None,
+    known_classes: Set[str] | None = None,
+    *,
+    max_mesh_bytes: int = MAX_MESH_BYTES,
+    locate: Locator | None = None,
+) -> Scene:
+    """The scene in a parsed scene document (the form of scene.json), checked as a file is.
+
+    `locate` says where a JSON path of `doc` lies in the file it came from (for documents built
+    from another format, such as an XML workstation file); by default errors name the JSON path.
+    """
+    ctx = _Ctx(source, base_dir or Path.cwd(), known_classes, max_mesh_bytes, locate)
     _validate_schema(doc, ctx)
     specs = _read_objects(doc["objects"], ctx)
     order = _chain_order(specs, ctx)

@@ -10,7 +10,9 @@ from kitcomp.errors import LoadError
 #: Files larger than this are refused before being read (bytes).
 MAX_FILE_BYTES = 512 * 1024 * 1024
 
-SYNTAXES = ("rdfxml", "owlxml", "turtle", "ntriples", "ofn")
+SYNTAXES = ("rdfxml", "owlxml", "turtle", "ntriples", "ofn", "kitxml")
+#: Root elements of XML instance files in the kitcomp schemas (schemas/*.xsd).
+KITXML_ROOTS = (b"KittingInit", b"KittingGoal", b"KittingDomain", b"KittingWorkstation")
 
 _XML_COMMENT = re.compile(rb"<!--.*?-->", re.S)
 _XML_DECL = re.compile(rb"<\?.*?\?>", re.S)
@@ -66,9 +68,12 @@ def _xml_syntax(head: bytes, path: Path) -> str:
         return "rdfxml"
     if tag == b"Ontology":
         return "owlxml"
+    if tag in KITXML_ROOTS:
+        return "kitxml"
     raise LoadError(
         f"XML root element <{match.group('tag').decode(errors='replace')}> is neither "
-        "rdf:RDF (RDF/XML) nor Ontology (OWL/XML)",
+        "rdf:RDF (RDF/XML) nor Ontology (OWL/XML) nor a kitcomp XML instance file "
+        "(KittingInit, KittingGoal, KittingDomain, KittingWorkstation)",
         str(path),
     )
 

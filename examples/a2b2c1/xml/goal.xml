@@ -1,0 +1,60 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- Written by kitcomp convert from goal.owl. xsi:nil marks a value the
+     Kitting ontology requires but the OWL file leaves unknown. -->
+<s:KittingGoal xmlns:s="https://kitcomp.org/schemas/soap" xmlns:k="https://kitcomp.org/schemas/kitting" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xml:base="https://kitcomp.org/examples/a2b2c1">
+  <Name>kitting-goal</Name>
+  <Predicate>
+    <Name>goal.kit-location-lbwk.kit_a2b2c1.finished_kit_receiver</Name>
+    <Kind>kit-location-lbwk</Kind>
+    <TargetParameterName>kit_a2b2c1</TargetParameterName>
+    <ReferenceParameterName>finished_kit_receiver</ReferenceParameterName>
+  </Predicate>
+  <FunctionBool>
+    <Name>goal.kit_a2b2c1.part_a_tray.complete</Name>
+    <Comparator>=</Comparator>
+    <LeftFunction>
+      <Name>goal.quantity-kit.kit_a2b2c1.part_a_tray</Name>
+      <Kind>quantity-kit</Kind>
+      <TargetParameterName>kit_a2b2c1</TargetParameterName>
+      <ReferenceParameterName>part_a_tray</ReferenceParameterName>
+    </LeftFunction>
+    <RightFunction>
+      <Name>goal.capacity-kit.kit_a2b2c1.part_a_tray</Name>
+      <Kind>capacity-kit</Kind>
+      <TargetParameterName>kit_a2b2c1</TargetParameterName>
+      <ReferenceParameterName>part_a_tray</ReferenceParameterName>
+    </RightFunction>
+  </FunctionBool>
+  <FunctionBool>
+    <Name>goal.kit_a2b2c1.part_b_tray.complete</Name>
+    <Comparator>=</Comparator>
+    <LeftFunction>
+      <Name>goal.quantity-kit.kit_a2b2c1.part_b_tray</Name>
+      <Kind>quantity-kit</Kind>
+      <TargetParameterName>kit_a2b2c1</TargetParameterName>
+      <ReferenceParameterName>part_b_tray</ReferenceParameterName>
+    </LeftFunction>
+    <RightFunction>
+      <Name>goal.capacity-kit.kit_a2b2c1.part_b_tray</Name>
+      <Kind>capacity-kit</Kind>
+      <TargetParameterName>kit_a2b2c1</TargetParameterName>
+      <ReferenceParameterName>part_b_tray</ReferenceParameterName>
+    </RightFunction>
+  </FunctionBool>
+  <FunctionBool>
+    <Name>goal.kit_a2b2c1.part_c_tray.complete</Name>
+    <Comparator>=</Comparator>
+    <LeftFunction>
+      <Name>goal.quantity-kit.kit_a2b2c1.part_c_tray</Name>
+      <Kind>quantity-kit</Kind>
+      <TargetParameterName>kit_a2b2c1</TargetParameterName>
+      <ReferenceParameterName>part_c_tray</ReferenceParameterName>
+    </LeftFunction>
+    <RightFunction>
+      <Name>goal.capacity-kit.kit_a2b2c1.part_c_tray</Name>
+      <Kind>capacity-kit</Kind>
+      <TargetParameterName>kit_a2b2c1</TargetParameterName>
+      <ReferenceParameterName>part_c_tray</ReferenceParameterName>
+    </RightFunction>
+  </FunctionBool>
+</s:KittingGoal>

@@ -1,0 +1,318 @@
+"""A kitting workstation XML file read as a scene snapshot.
+
+A workstation file describes every object with a Name, a PrimaryLocation (a pose location: a
+Point with X/Y/Z, an XAxis and a ZAxis with I/J/K, relative to the object named by RefObjectName)
+and a shape. A file in kitcomp's namespace is validated against schemas/kitting.xsd first; a file
+in another namespace (or none, as the NIST kitting workstation files) is read by the same element
+names without validation, and the reader says so in a warning.
+
+The file becomes the document a scene.json would hold, which loaders/scene.py then checks and
+places exactly as it does a JSON scene (`scene_from_doc`): the same pose chaining, the same
+checks, with errors naming lines of the XML file.
+
+Which object is which: every element with a Name and a PrimaryLocation is an object, of the class
+its xsi:type names (BoxyShapeType → BoxyShape), or else of the class its element name stands for
+in the kitcomp schema (ChangingStation → EndEffectorChangingStation). The root workstation is the
+world frame: a pose relative to it is a pose in the world.
+
+Where an object's shape comes from, first found first: its own InternalShape, ExternalShape or
+Shape element (BoxyShapeType, CylindricalShapeType, ExternalShapeType); its own Length, Width and
+Height (a BoxyObject such as a WorkTable); the Shape of the stock-keeping unit its SkuName names;
+for a composite object, the shape of its part that gives it its frame (a Kit's tray, a large box's
+LargeContainer, a parts tray with parts' PartsTray, a changing station's Base).
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Set
+from pathlib import Path
+from typing import Any
+
+from kitcomp.errors import LoadError, ModelError
+from kitcomp.loaders.scene import MAX_MESH_BYTES, MAX_SCENE_BYTES, Locator, scene_from_doc
+from kitcomp.loaders.sniff import read_bytes
+from kitcomp.loaders.xml import (
+    XSI_TYPE,
+    children,
+    is_nil,
+    is_ours,
+    local_name,
+    namespace_of,
+    parse_xml,
+    text_of,
+    validate,
+)
+from kitcomp.loaders.xsd import KITTING_NS, SchemaModel, shipped_model
+from kitcomp.model.scene import WORLD, Scene
+
+ROOT = "KittingWorkstation"
+SHAPE_ELEMENTS = ("InternalShape", "ExternalShape", "Shape")
+LOCATION_ELEMENTS = ("PrimaryLocation", "SecondaryLocation")
+#: Composite objects take the shape of the part that gives them their frame.
+COMPONENTS = {
+    "Kit": ("Tray", "KitTray"),
+    "LargeBoxWithEmptyKitTrays": ("LargeContainer",),
+    "LargeBoxWithKits": ("LargeContainer",),
+    "PartsTrayWithParts": ("PartsTray",),
+    "EndEffectorChangingStation": ("Base",),
+}
+#: Metres per LengthUnit.
+LENGTH_UNITS = {
+    "meter": 1.0, "metre": 1.0, "meters": 1.0, "metres": 1.0, "m": 1.0,
+    "millimeter": 0.001, "millimetre": 0.001, "millimeters": 0.001, "mm": 0.001,
+    "centimeter": 0.01, "centimetre": 0.01, "cm": 0.01,
+    "inch": 0.0254, "inches": 0.0254, "foot": 0.3048, "feet": 0.3048,
+}
+
+
+def read_xml_scene(
+    data: bytes,
+    path: Path,
+    known_classes: Set[str] | None = None,
+    *,
+    max_mesh_bytes: int = MAX_MESH_BYTES,
+) -> tuple[Scene, tuple[str, ...]]:
+    """The scene in workstation file `data` (read from `path`) and the warnings about it."""
+    doc, locate, warnings = _document(data, path)
+    scene = scene_from_doc(doc, str(path), path.parent, known_classes,
+                           max_mesh_bytes=max_mesh_bytes, locate=locate)
+    return scene, warnings
+
+
+def xml_scene_document(
+    path: Path, known_classes: Set[str] | None = None
+) -> tuple[dict[str, Any], tuple[str, ...]]:
+    """The scene.json document of workstation file `path` (checked as a scene), and warnings."""
+    data = read_bytes(path, MAX_SCENE_BYTES)
+    doc, locate, warnings = _document(data, path)
+    scene_from_doc(doc, str(path), path.parent, known_classes, locate=locate)
+    return doc, warnings
+
+
+def _document(data: bytes, path: Path) -> tuple[dict[str, Any], Locator, tuple[str, ...]]:
+    root = parse_xml(data, path)
+    if local_name(root) != ROOT:
+        raise LoadError(f"line {root.sourceline}: root element <{local_name(root)}>: a scene in "
+                        f"XML is a kitting workstation file (root element {ROOT})", str(path))
+    warnings: tuple[str, ...] = ()
+    if is_ours(root):
+        validate(root, path)
+    else:
+        ns = namespace_of(root)
+        where = f"in namespace {ns}" if ns else "in no namespace"
+        warnings = (f"{path}: root element <{ROOT}> is {where}, not kitcomp's ({KITTING_NS}): "
+                    "read for its objects, poses and shapes by element name, not validated",)
+    reader = _SceneReader(root, path, shipped_model())
+    return reader.document(), reader.locate, warnings
+
+
+def _class_table(model: SchemaModel) -> dict[str, str]:
+    """Element name → the Kitting class an element of that name is, by the kitcomp schema."""
+    found: dict[str, set[str]] = {}
+    for type_decl in model.types.values():
+        if model.is_a(type_decl.name, "SolidObjectType"):
+            found.setdefault(type_decl.class_name, set()).add(type_decl.name)
+        for decl in type_decl.own:
+            target = decl.type
+            if decl.kind in ("contained", "ref") and target in model.types and \
+                    model.is_a(target, "SolidObjectType"):
+                found.setdefault(decl.attribute, set()).add(target)
+    table = {}
+    for name, targets in found.items():
+        chains = [[t.name for t in model.chain(x)] for x in sorted(targets)]
+        common = [t for t in chains[0] if all(t in c for c in chains)]
+        table[name] = model.types[common[-1]].class_name
+    return table
+
+
+class _SceneReader:
+    """The objects of one workstation element tree as scene.json objects, with their lines."""
+
+    def __init__(self, root: Any, path: Path, model: SchemaModel) -> None:
+        self.root = root
+        self.path = path
+        self.classes = _class_table(model)
+        self.by_name: dict[str, Any] = {}
+        for element in root.iter():
+            if isinstance(element.tag, str):
+                name = self._child(element, "Name")
+                if name is not None and text_of(name) not in self.by_name:
+                    self.by_name[text_of(name)] = element
+        root_name = self._child(root, "Name")
+        self.world = {WORLD} | ({text_of(root_name)} if root_name is not None else set())
+        self.scale = self._length_unit()
+        self.lines: list[dict[str, int]] = []
+        self.names: list[str] = []
+
+    # -- helpers
+
+    @staticmethod
+    def _child(element: Any, name: str) -> Any:
+        return next((c for c in children(element) if local_name(c) == name), None)
+
+    def _where(self, element: Any, name: str = "") -> str:
+        return f"{self.path}: line {element.sourceline}" + (f" (object {name})" if name else "")
+
+    def _number(self, element: Any, child: str, owner: str) -> float:
+        found = self._child(element, child)
+        if found is None or is_nil(found):
+            raise LoadError(f"<{local_name(element)}> has no {child}",
+                            self._where(element, owner))
+        try:
+            return float(text_of(found))
+        except ValueError:
+            raise LoadError(f"<{child}> is {text_of(found)!r}, not a number",
+                            self._where(found, owner)) from None
+
+    def _length_unit(self) -> float:
+        unit = self._child(self.root, "LengthUnit")
+        if unit is None or is_nil(unit):
+            return 1.0
+        scale = LENGTH_UNITS.get(text_of(unit).lower())
+        if scale is None:
+            raise ModelError(f"LengthUnit {text_of(unit)!r} is not one of "
+                             f"{', '.join(sorted(LENGTH_UNITS))}", self._where(unit))
+        return scale
+
+    # -- the document
+
+    def document(self) -> dict[str, Any]:
+        objects = []
+        for element in self.root.iter():
+            if element is self.root or not isinstance(element.tag, str):
+                continue
+            if self._child(element, "PrimaryLocation") is not None:
+                objects.append(self._object(element))
+        return {"objects": objects}
+
+    def locate(self, json_path: str, name: str | None) -> str:
+        """Where a JSON path of the document lies in the XML file."""
+        match = re.match(r"^\$\.objects\[(\d+)\]\.?(.*)$", json_path)
+        if match is None or int(match.group(1)) >= len(self.lines):
+            return str(self.path)
+        lines = self.lines[int(match.group(1))]
+        rest = re.sub(r"\[\d+\]", "", match.group(2))
+        key = max((k for k in lines if rest == k or rest.startswith(k + ".") or not k),
+                  key=len)
+        who = name or self.names[int(match.group(1))]
+        return f"{self.path}: line {lines[key]} (object {who})"
+
+    def _object(self, element: Any) -> dict[str, Any]:
+        name_element = self._child(element, "Name")
+        if name_element is None or not text_of(name_element):
+            raise LoadError(f"<{local_name(element)}> has a PrimaryLocation but no Name",
+                            self._where(element))
+        name = text_of(name_element)
+        cls = self._class(element)
+        lines = {"": element.sourceline, "name": name_element.sourceline}
+        pose = self._pose(element, name, lines)
+        shape = self._shape(element, name, cls, lines, set())
+        if shape is None:
+            raise ModelError(
+                f"object of class {cls} has no shape: give it an InternalShape or ExternalShape, "
+                "its Length, Width and Height, or a SkuName whose stock-keeping unit has a "
+                "Shape", self._where(element, name))
+        self.lines.append(lines)
+        self.names.append(name)
+        return {"name": name, "class": cls, "pose": pose, "shape": shape}
+
+    def _class(self, element: Any) -> str:
+        written = str(element.get(XSI_TYPE, "")).strip()
+        if written:
+            local = written.rpartition(":")[2]
+            return local[: -len("Type")] if local.endswith("Type") else local
+        tag = local_name(element)
+        return self.classes.get(tag, tag)
+
+    def _pose(self, element: Any, name: str, lines: dict[str, int]) -> dict[str, Any]:
+        for location in children(element):
+            if local_name(location) not in LOCATION_ELEMENTS or is_nil(location):
+                continue
+            parts = {p: self._child(location, p) for p in ("Point", "XAxis", "ZAxis")}
+            if any(p is None for p in parts.values()):
+                continue
+            ref = self._child(location, "RefObjectName")
+            if ref is None or not text_of(ref):
+                raise LoadError(f"<{local_name(location)}> has no RefObjectName",
+                                self._where(location, name))
+            lines.update({"pose": location.sourceline, "pose.ref": ref.sourceline,
+                          "pose.point": parts["Point"].sourceline,
+                          "pose.x_axis": parts["XAxis"].sourceline,
+                          "pose.z_axis": parts["ZAxis"].sourceline})
+            point = [self._number(parts["Point"], c, name) * self.scale for c in "XYZ"]
+            return {"ref": WORLD if text_of(ref) in self.world else text_of(ref),
+                    "point": point,
+                    "x_axis": [self._number(parts["XAxis"], c, name) for c in "IJK"],
+                    "z_axis": [self._number(parts["ZAxis"], c, name) for c in "IJK"]}
+        primary = self._child(element, "PrimaryLocation")
+        kind = "unknown (xsi:nil)" if is_nil(primary) else \
+            str(primary.get(XSI_TYPE, "")).rpartition(":")[2] or "without a Point"
+        raise ModelError(f"no pose: its PrimaryLocation is {kind}; a scene needs a pose "
+                         "location (Point, XAxis, ZAxis)", self._where(element, name))
+
+    def _shape(self, element: Any, name: str, cls: str, lines: dict[str, int],
+               seen: set[str]) -> dict[str, Any] | None:
+        for child in children(element):
+            if local_name(child) in SHAPE_ELEMENTS and not is_nil(child):
+                return self._shape_of(child, name, lines)
+        if all(self._child(element, d) is not None for d in ("Length", "Width", "Height")):
+            return self._box(element, name, lines)
+        sku = self._referenced(element, "Sku")
+        if sku is not None:
+            for child in children(sku):
+                if local_name(child) in SHAPE_ELEMENTS and not is_nil(child):
+                    return self._shape_of(child, name, lines)
+        for attribute in COMPONENTS.get(cls, ()):
+            part = self._referenced(element, attribute)
+            part_name = text_of(self._child(part, "Name")) if part is not None else ""
+            if part is not None and part_name not in seen:
+                shape = self._shape(part, name, self._class(part), lines, seen | {part_name})
+                if shape is not None:
+                    return shape
+        return None
+
+    def _referenced(self, element: Any, attribute: str) -> Any:
+        """The element nested as `attribute`, or named by `attribute`Name."""
+        nested = self._child(element, attribute)
+        if nested is not None and not is_nil(nested) and self._child(nested, "Name") is not None:
+            return nested
+        ref = self._child(element, attribute + "Name")
+        if ref is None or is_nil(ref):
+            return None
+        return self.by_name.get(text_of(ref))
+
+    def _box(self, element: Any, owner: str, lines: dict[str, int]) -> dict[str, Any]:
+        lines.setdefault("shape", element.sourceline)
+        box = {}
+        for d in ("Length", "Width", "Height"):
+            box[d.lower()] = self._number(element, d, owner) * self.scale
+            lines[f"shape.box.{d.lower()}"] = self._child(element, d).sourceline
+        return {"box": box}
+
+    def _shape_of(self, shape: Any, owner: str, lines: dict[str, int]) -> dict[str, Any]:
+        kind = str(shape.get(XSI_TYPE, "")).rpartition(":")[2]
+        if not kind:
+            kind = "BoxyShapeType" if self._child(shape, "Length") is not None else \
+                "CylindricalShapeType" if self._child(shape, "Diameter") is not None else \
+                "ExternalShapeType" if self._child(shape, "ModelFileName") is not None else ""
+        s = self.scale
+        lines.setdefault("shape", shape.sourceline)
+        if kind == "BoxyShapeType":
+            return self._box(shape, owner, lines)
+        if kind == "CylindricalShapeType":
+            for key, child in (("radius", "Diameter"), ("height", "Height")):
+                found = self._child(shape, child)
+                if found is not None:
+                    lines[f"shape.cylinder.{key}"] = found.sourceline
+            return {"cylinder": {"radius": self._number(shape, "Diameter", owner) * s / 2.0,
+                                 "height": self._number(shape, "Height", owner) * s}}
+        if kind == "ExternalShapeType":
+            if s != 1.0:
+                raise ModelError("an ExternalShape (mesh file) needs the workstation's "
+                                 "LengthUnit to be meter", self._where(shape, owner))
+            model_file = self._child(shape, "ModelFileName")
+            return {"mesh": {"file": text_of(model_file) if model_file is not None else ""}}
+        raise ModelError(f"<{local_name(shape)}> is neither a BoxyShapeType, a "
+                         "CylindricalShapeType nor an ExternalShapeType",
+                         self._where(shape, owner))
