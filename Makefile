@@ -16,10 +16,18 @@ install: $(STAMP)
 check-java:
 	@command -v java >/dev/null 2>&1 || { echo "kitcomp: java not found; the ENHSP planner needs Java 17+ (e.g. apt-get install openjdk-17-jre-headless)"; exit 2; }
 
-demo: install
+PUT_B := put-part robot_1 part_b_1 kit_a2b2c1 work_table_1 part_b_tray
+
+demo: install check-java
 	$(BIN)/kitcomp compile examples/a2b2c1 -o build/a2b2c1
-	@echo
-	@cat build/a2b2c1/problem.pddl | head -20
+	$(BIN)/kitcomp plan examples/a2b2c1 -o build/a2b2c1
+	$(BIN)/kitcomp check-predicates examples/a2b2c1/scenes/06-after-put-part-b.json \
+		--action "$(PUT_B)" --phase post
+	$(BIN)/kitcomp check-predicates examples/a2b2c1/scenes/90-failed-part-dropped.json \
+		--action "$(PUT_B)" --phase post --explain --plot build/a2b2c1/failed.png; \
+		test $$? -eq 1  # the failed step is reported as such
+	$(BIN)/kitcomp commands build/a2b2c1/plan.txt --scene examples/a2b2c1/scenes/00-initial.json \
+		-o build/a2b2c1/program.xml | tail -1
 
 test: install
 	$(BIN)/python -m pytest
@@ -28,8 +36,10 @@ lint: install
 	$(BIN)/ruff check src tests benchmarks
 	$(BIN)/mypy
 
-bench: install
+bench: install check-java
 	$(BIN)/python -m benchmarks.compile
+	$(BIN)/python -m benchmarks.relations
+	$(BIN)/python -m benchmarks.plan
 
 clean:
 	rm -rf build .pytest_cache .mypy_cache .ruff_cache

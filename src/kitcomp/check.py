@@ -8,6 +8,7 @@ Intermediate relations are computed once per scene and shared by every predicate
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -19,7 +20,7 @@ from kitcomp.geometry import RCC8, Axis, Direction, bounds_arrays, describe, dir
 from kitcomp.geometry import relations as rcc8_relations
 from kitcomp.model.fmea import FailureMode
 from kitcomp.model.knowledge import Knowledge
-from kitcomp.model.problem import Compiled
+from kitcomp.model.problem import Compiled, Problem
 from kitcomp.model.scene import Scene
 from kitcomp.model.soap import Atom, Literal
 from kitcomp.model.spatial import (
@@ -34,6 +35,7 @@ from kitcomp.model.spatial import (
 )
 
 Table = NDArray[np.bool_]
+Counts = dict[str, int]
 _AXIS = {"x": Axis.X, "y": Axis.Y, "z": Axis.Z}
 
 
@@ -389,11 +391,12 @@ def run_checks(ev: Evaluator, literals: list[Literal], explain: bool) -> list[Ch
     return [check_literal(ev, lit, explain) for lit in literals]
 
 
-def init_from_scene(compiled: Compiled, ev: Evaluator) -> tuple[Compiled, dict[str, int]]:
-    """The problem with its spatial init facts derived from the scene (seed: re-plan from what
-    the sensors see). Non-spatial facts and numeric values stay as the init file gives them, and
-    so do spatial facts about objects the scene does not show."""
-    problem = compiled.problem
+def observe(problem: Problem, atoms: Iterable[Atom], ev: Evaluator) -> tuple[set[Atom], Counts]:
+    """`atoms` with their spatial facts replaced by what holds in the scene.
+
+    Non-spatial facts stay, and so do spatial facts about objects the scene does not show.
+    """
+    atoms = set(atoms)
     spatial = {d.name for d in ev.knowledge.spatial.predicates}
     in_scene = set(ev.names)
     types = {o.name: o.type for o in problem.objects}
@@ -407,13 +410,20 @@ def init_from_scene(compiled: Compiled, ev: Evaluator) -> tuple[Compiled, dict[s
                for a, t in zip(atom.args, pred.params, strict=True)) and ev.holds(
                    atom.predicate, atom.args):
             derived.add(atom)
-    kept = {a for a in problem.init
-            if a.predicate not in spatial or not set(a.args) <= in_scene}
-    init = tuple(sorted(kept | derived))
+    kept = {a for a in atoms if a.predicate not in spatial or not set(a.args) <= in_scene}
     counts = {"from_scene": len(derived), "kept": len(kept),
-              "dropped": len({a for a in problem.init if a not in kept} - derived),
-              "added": len(derived - set(problem.init))}
-    return Compiled(compiled.domain, replace(problem, init=init)), counts
+              "dropped": len({a for a in atoms if a not in kept} - derived),
+              "added": len(derived - atoms)}
+    return kept | derived, counts
+
+
+def init_from_scene(compiled: Compiled, ev: Evaluator) -> tuple[Compiled, Counts]:
+    """The problem with its spatial init facts derived from the scene (seed: re-plan from what
+    the sensors see). Non-spatial facts and numeric values stay as the init file gives them, and
+    so do spatial facts about objects the scene does not show."""
+    problem = compiled.problem
+    atoms, counts = observe(problem, problem.init, ev)
+    return Compiled(compiled.domain, replace(problem, init=tuple(sorted(atoms)))), counts
 
 
 @dataclass(frozen=True)

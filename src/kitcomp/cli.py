@@ -213,6 +213,178 @@ def _write_plan(out: Path, result: Any, model: Any) -> None:
     write_texts(out, texts)
 
 
+def _planner(planner: str, configuration: str | None, timeout: float | None) -> Any:
+    from kitcomp import planning
+
+    def run(model: Any) -> Any:
+        return planning.plan(model, planner, configuration, timeout, formulation="lifted")
+
+    return run
+
+
+def _load_plan(plan_file: Path | None, model: Any, planner: Any) -> list[Any]:
+    if plan_file is not None:
+        from kitcomp.loaders.plan import read_plan
+
+        return list(read_plan(plan_file))
+    result = planner(model)
+    if not result.solved:
+        raise KitcompError(f"no plan to run: the planner says {result.status} {result.message}")
+    return list(result.steps)
+
+
+def _twin_for(scene: Any, knowledge: Any, state: Any) -> Any:
+    from kitcomp.simulate import Twin
+
+    held = [a.args[1] for a in state.atoms
+            if a.predicate in ("robot-holds-part", "robot-holds-kittray", "robot-holds-kit")]
+    tools = [a.args[1] for a in state.atoms if a.predicate == "robot-with-endeffector"]
+    return Twin(scene, knowledge, tool=tools[0] if tools else None,
+                held=held[0] if held else None)
+
+
+@main.command("simulate")
+@click.argument("paths", nargs=-1, type=click.Path(path_type=Path))
+@click.option("--scene", type=click.Path(path_type=Path), required=True,
+              help="The initial snapshot of the cell.")
+@click.option("--plan", "plan_file", type=click.Path(path_type=Path),
+              help="Run this plan (plan.txt or plan.json) instead of planning.")
+@click.option("--fail", "fail", metavar="STEP:drop",
+              help="At this step, drop the held object beside its destination.")
+@click.option("--steps", "limit", type=click.IntRange(0), help="Stop after this many steps.")
+@click.option("-o", "--out", "out", type=click.Path(path_type=Path), required=True,
+              help="Folder for the snapshots (and plan.txt).")
+@_reported
+def simulate_command(paths: tuple[Path, ...], scene: Path, plan_file: Path | None,
+                     fail: str | None, limit: int | None, out: Path) -> None:
+    """Dry-run a plan on a digital twin and write the snapshot after each step."""
+    import json
+
+    from kitcomp.fileio import write_texts
+    from kitcomp.loaders import load_cell_and_knowledge
+    from kitcomp.loaders.scene import read_scene
+    from kitcomp.monitor import initial_state
+    from kitcomp.simulate import scene_json
+
+    cell, ontologies = _split_paths(paths)
+    model, knowledge = load_cell_and_knowledge(cell, ontologies, None, None)
+    steps = _load_plan(plan_file, model, _planner("enhsp", None, None))
+    fail_step, failure = _parse_fail(fail)
+    twin = _twin_for(read_scene(scene, knowledge.class_names()), knowledge, initial_state(model))
+    texts = {"000-initial.json": json.dumps(scene_json(twin.scene, "initial"), indent=1)}
+    for number, step in enumerate(steps[:limit] if limit is not None else steps, start=1):
+        twin.step(step, failure if number == fail_step else "")
+        note = f"after {step.text()}" + (" (FAILED: dropped)" if number == fail_step else "")
+        texts[f"{number:03d}-{step.action}.json"] = json.dumps(scene_json(twin.scene, note),
+                                                             indent=1)
+    texts["plan.txt"] = "".join(f"{i} {s.text()}\n" for i, s in enumerate(steps, start=1))
+    write_texts(out, texts)
+    click.echo(f"{out}: {len(texts) - 1} snapshots for {len(steps)} plan steps")
+
+
+def _parse_fail(fail: str | None) -> tuple[int, str]:
+    if fail is None:
+        return 0, ""
+    number, _, kind = fail.partition(":")
+    if not number.isdigit() or kind != "drop":
+        raise KitcompError(f"--fail {fail!r}: expected STEP:drop, e.g. 9:drop")
+    return int(number), kind
+
+
+@main.command("monitor")
+@click.argument("paths", nargs=-1, type=click.Path(path_type=Path))
+@click.option("--scenes", "scenes_dir", type=click.Path(path_type=Path), required=True,
+              help="Folder of snapshots in order: the initial one, then one after each step.")
+@click.option("--plan", "plan_file", type=click.Path(path_type=Path),
+              help="Run this plan instead of planning first.")
+@click.option("--simulate", is_flag=True,
+              help="When the snapshots run out, go on with the digital twin's predictions.")
+@click.option("--resume", is_flag=True, help="Go on from the run kept in OUT/world.sqlite.")
+@click.option("--timeout", type=click.FloatRange(min=0, min_open=True), default=60.0,
+              show_default=True, help="Seconds each (re-)planning may take.")
+@click.option("-o", "--out", "out", type=click.Path(path_type=Path), required=True,
+              help="Folder for report.json, report.txt and the world model world.sqlite.")
+@click.option("--json", "as_json", is_flag=True, help="Print the report as JSON.")
+@_reported
+def monitor_command(paths: tuple[Path, ...], scenes_dir: Path, plan_file: Path | None,
+                    simulate: bool, resume: bool, timeout: float, out: Path,
+                    as_json: bool) -> None:
+    """Run a plan against snapshots: check before and after each step, name failures, recover.
+
+    A failure mode's canned remedy is carried out next; where none exists the monitor re-plans
+    from the snapshot. Exit status 0 when the goal is reached, 1 when the run stopped short.
+    """
+    import json
+
+    from kitcomp.fileio import write_texts
+    from kitcomp.loaders import load_cell_and_knowledge
+    from kitcomp.loaders.scene import read_scene
+    from kitcomp.model.plan import PlanStep
+    from kitcomp.monitor import Monitor, State, StepRecord, Store, initial_state
+
+    cell, ontologies = _split_paths(paths)
+    model, knowledge = load_cell_and_knowledge(cell, ontologies, None, None)
+    if not scenes_dir.is_dir():
+        raise LoadError("not a folder of snapshots", str(scenes_dir))
+    files = sorted(p for p in scenes_dir.iterdir() if p.suffix == ".json")
+    if not files:
+        raise LoadError("no snapshot (*.json) in this folder", str(scenes_dir))
+    classes = knowledge.class_names()
+
+    def snapshot(k: int, current: Any, step: Any, state: Any) -> Any:
+        if k < len(files):
+            return read_scene(files[k], classes)
+        if not simulate:
+            return None
+        twin = _twin_for(current, knowledge, state)
+        twin.step(step)
+        return twin.scene
+
+    out.mkdir(parents=True, exist_ok=True)
+    store = Store(out / "world.sqlite")
+    planner = _planner("enhsp", None, timeout)
+    monitor = Monitor(model, knowledge, planner, snapshot, store)
+    saved = store.last() if resume else None
+    if saved is not None and saved["scene"] >= 0:
+        steps = [PlanStep(s[0], tuple(s[1:])) for s in saved["plan"]]
+        state = State.from_json(saved["state"])
+        monitor.report.plans = saved["plans"]
+        monitor.report.steps = [StepRecord.from_json(r) for r in store.records()]
+        k = saved["scene"]
+        scene = read_scene(files[min(k, len(files) - 1)], classes)
+        report = monitor.run(steps, scene, state, saved["index"], k)
+    else:
+        steps = _load_plan(plan_file, model, planner)
+        report = monitor.run(steps, read_scene(files[0], classes), initial_state(model))
+    table = _report_table(report)
+    write_texts(out, {"report.json": json.dumps(report.to_json(), indent=2) + "\n",
+                      "report.txt": table})
+    click.echo(json.dumps(report.to_json(), indent=2) if as_json else table, nl=not as_json)
+    sys.exit(0 if report.status == "goal reached" else 1)
+
+
+def _report_table(report: Any) -> str:
+    lines = [f"{'step':>4}  {'action':<72} result"]
+    for r in report.steps:
+        if r.pre_failed:
+            result = "PRE FAILED: " + ", ".join(r.pre_failed)
+        elif r.post_failed:
+            result = "FAILED: " + ", ".join(r.post_failed)
+        else:
+            result = "ok"
+        lines.append(f"{r.number:>4}  {r.action:<72} {result}")
+        for m in r.failure_modes:
+            lines.append(f"{'':>6}failure mode {m['name']}: {m['description']} "
+                         f"(S {m['severity']}, O {m['occurrence']}, D {m['detection']}, "
+                         f"RPN {m['rpn']})")
+        if r.decision != "done":
+            lines.append(f"{'':>6}decision: {r.decision}")
+    lines.append(f"status: {report.status}")
+    for g in report.goal:
+        lines.append(f"  {'ok ' if g['holds'] else 'NO '} {g['condition']}")
+    return "\n".join(lines) + "\n"
+
+
 @main.command("generate")
 @click.option("--parts-types", "part_types", type=click.IntRange(1, 702), required=True,
               help="Number of part types (one parts tray each).")

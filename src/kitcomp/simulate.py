@@ -57,6 +57,9 @@ class Twin:
 
     def __post_init__(self) -> None:
         self.placed: dict[str, int] = {}
+        for o in self.scene.objects:  # things already put into a container take its places
+            if o.ref in self.scene.names and not self._same_body(o, self.scene.get(o.ref)):
+                self.placed[o.ref] = self.placed.get(o.ref, 0) + 1
         robots = [o.name for o in self.scene.objects
                   if self.knowledge.is_subclass(o.cls, ROBOT_CLASS)]
         if len(robots) != 1:
@@ -155,13 +158,16 @@ class Twin:
 
 
 def scene_json(scene: Scene, description: str = "") -> dict[str, Any]:
-    """A snapshot as scene.json: each object a world-frame box of its bounds (a prediction)."""
+    """A snapshot as scene.json: each object an axis-aligned box of its bounds (a prediction),
+    posed relative to the same reference object as before, so what rests on what is kept."""
     objects = []
     for o in scene.objects:
         size = _sub(o.hi, o.lo)
+        ref = o.ref if o.ref in scene.names else "world"
+        origin = _bottom(scene.get(ref)) if ref != "world" else (0.0, 0.0, 0.0)
         objects.append({
             "name": o.name, "class": o.cls,
-            "pose": {"ref": "world", "point": [round(v, 6) for v in _bottom(o)],
+            "pose": {"ref": ref, "point": [round(v, 6) for v in _sub(_bottom(o), origin)],
                      "x_axis": [1, 0, 0], "z_axis": [0, 0, 1]},
             "shape": {"box": {"length": round(size[0], 6), "width": round(size[1], 6),
                               "height": round(size[2], 6)}},

@@ -1,0 +1,76 @@
+"""The monitor: a failed run of a2b2c1 is detected, named, recovered from, and can resume."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import sqlite3
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from kitcomp.cli import main
+
+from .conftest import EXAMPLE
+
+RUN = EXAMPLE / "runs" / "part-dropped"
+needs_java = pytest.mark.skipif(shutil.which("java") is None,
+                                reason="re-planning runs ENHSP, which needs Java 17+")
+
+
+def _monitor(runner: CliRunner, scenes: Path, out: Path, *extra: str):
+    return runner.invoke(main, ["monitor", str(EXAMPLE), "--scenes", str(scenes),
+                                "--plan", str(RUN / "plan.txt"), "-o", str(out), *extra])
+
+
+@needs_java
+def test_dropped_part_is_detected_named_and_recovered(runner: CliRunner, tmp_path: Path) -> None:
+    result = _monitor(runner, RUN, tmp_path, "--simulate")
+    assert result.exit_code == 0, result.output + result.stderr
+    report = json.loads((tmp_path / "report.json").read_text())
+    failed = [s for s in report["steps"] if s["post_failed"] or s["pre_failed"]]
+    assert [s["step"] for s in failed] == [9]
+    (step,) = failed
+    assert step["action"] == "(put-part robot_1 part_a_1 kit_a2b2c1 work_table_1 part_a_tray)"
+    assert step["post_failed"] == ["part-location-kit part_a_1 kit_a2b2c1"]
+    (mode,) = step["failure_modes"]
+    assert (mode["name"], mode["rpn"]) == ("part-dropped", 64)
+    assert step["decision"].startswith("re-planned")
+    assert len(report["plans"]) == 2
+    assert report["status"] == "goal reached"
+    assert all(g["holds"] for g in report["goal"])
+    assert any("kit-location-lbwk kit_a2b2c1 finished_kit_receiver" in g["condition"]
+               for g in report["goal"])
+    # the dropped part stays on the table; the new plan takes another part a
+    assert all("part_a_1" not in line for line in report["plans"][1])
+    assert "failure mode part-dropped" in (tmp_path / "report.txt").read_text()
+
+
+@needs_java
+def test_a_run_stops_when_snapshots_run_out_and_resumes(runner: CliRunner, tmp_path: Path) -> None:
+    scenes = tmp_path / "scenes"
+    scenes.mkdir()
+    for snapshot in sorted(RUN.glob("*.json")):
+        shutil.copy(snapshot, scenes)
+    out = tmp_path / "out"
+    first = _monitor(runner, scenes, out)
+    assert first.exit_code == 1
+    assert "stopped: no snapshot after step 10" in first.output
+    with sqlite3.connect(out / "world.sqlite") as db:
+        assert db.execute("SELECT COUNT(*) FROM step").fetchone()[0] == 9
+    second = _monitor(runner, scenes, out, "--resume", "--simulate")
+    assert second.exit_code == 0, second.output
+    assert "goal reached" in second.output
+    report = json.loads((out / "report.json").read_text())
+    numbers = [s["step"] for s in report["steps"]]
+    assert numbers == list(range(1, len(numbers) + 1))  # it went on where it stopped
+    assert report["steps"][8]["failure_modes"][0]["name"] == "part-dropped"
+    with sqlite3.connect(out / "world.sqlite") as db:
+        assert db.execute("SELECT COUNT(*) FROM step").fetchone()[0] > 25
+
+
+def test_bad_run_arguments(runner: CliRunner, tmp_path: Path) -> None:
+    result = _monitor(runner, tmp_path / "missing", tmp_path / "out")
+    assert result.exit_code == 2
+    assert "not a folder of snapshots" in result.stderr
