@@ -56,6 +56,12 @@ def main() -> None:
     """Knowledge-driven robot kitting: ontologies → PDDL → plan → robot commands."""
 
 
+_INIT_OPTION = click.option("--init", "init", type=click.Path(path_type=Path),
+                            help="Init instance file.")
+_GOAL_OPTION = click.option("--goal", "goal", type=click.Path(path_type=Path),
+                            help="Goal instance file.")
+
+
 def _split_paths(paths: tuple[Path, ...]) -> tuple[Path | None, list[Path]]:
     for p in paths:
         if not p.exists():
@@ -68,8 +74,8 @@ def _split_paths(paths: tuple[Path, ...]) -> tuple[Path | None, list[Path]]:
 
 @main.command("compile")
 @click.argument("paths", nargs=-1, type=click.Path(path_type=Path))
-@click.option("--init", "init", type=click.Path(path_type=Path), help="Init instance file.")
-@click.option("--goal", "goal", type=click.Path(path_type=Path), help="Goal instance file.")
+@_INIT_OPTION
+@_GOAL_OPTION
 @click.option("--init-from-scene", "scene", type=click.Path(path_type=Path),
               help="Derive the init's spatial facts from this scene snapshot.")
 @click.option("-o", "--out", "out", type=click.Path(path_type=Path), required=True,
@@ -80,7 +86,7 @@ def compile_command(paths: tuple[Path, ...], init: Path | None, goal: Path | Non
     """Compile ontologies and init/goal files into PDDL domain and problem files.
 
     PATHS: a cell folder (holding init.* and goal.*) and/or ontology files; without
-    ontology files the shipped Kitting and SOAP ontologies are used.
+    ontology files the shipped Kitting, SOAP and FMEA ontologies are used.
 
     \b
       kitcomp compile examples/a2b2c1 -o build/a2b2c1
@@ -115,8 +121,8 @@ PLAN_EXIT = {"solved": 0, "unsolvable": 1, "timeout": 4, "error": 5}
 
 @main.command("plan")
 @click.argument("paths", nargs=-1, type=click.Path(path_type=Path))
-@click.option("--init", "init", type=click.Path(path_type=Path), help="Init instance file.")
-@click.option("--goal", "goal", type=click.Path(path_type=Path), help="Goal instance file.")
+@_INIT_OPTION
+@_GOAL_OPTION
 @click.option("--domain", "domain_file", type=click.Path(path_type=Path),
               help="Plan this PDDL domain (with --problem) instead of ontologies.")
 @click.option("--problem", "problem_file", type=click.Path(path_type=Path),
@@ -461,7 +467,7 @@ def _print_diagnoses(diagnoses: list[Any], failed: bool) -> None:
 @click.option("--explain", is_flag=True, help="Say which relations held or failed, with gaps.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 @click.option("--ontology", "ontologies", multiple=True, type=click.Path(path_type=Path),
-              help="Ontology file (repeatable; default: the shipped Kitting and SOAP).")
+              help="Ontology file (repeatable; default: the shipped Kitting, SOAP and FMEA).")
 @click.option("--plot", "plot", type=click.Path(path_type=Path),
               help="Also draw the scene to this PNG, coloured by the checks.")
 @_reported
@@ -654,7 +660,7 @@ def check_models_command(owl: Path | None, xsd: Path | None) -> None:
               help="Format to write (default: from the output's suffix, else the other one of "
                    "OWL and XML).")
 @click.option("--ontology", "ontologies", multiple=True, type=click.Path(path_type=Path),
-              help="Ontology file (repeatable; default: the shipped Kitting and SOAP).")
+              help="Ontology file (repeatable; default: the shipped Kitting, SOAP and FMEA).")
 @_reported
 def convert_command(source: Path, out: Path, to: str | None,
                     ontologies: tuple[Path, ...]) -> None:
