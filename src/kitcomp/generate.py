@@ -8,7 +8,6 @@ FunctionBool comparisons (seed section 4.3.2).
 from __future__ import annotations
 
 import string
-from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
@@ -234,10 +233,3 @@ def cell_texts(spec: CellSpec, base: str = CELL_BASE) -> dict[str, str]:
 def write_cell(spec: CellSpec, out_dir: Path, base: str = CELL_BASE) -> list[Path]:
     """Write init.owl and goal.owl for `spec` into `out_dir`."""
     return write_texts(out_dir, cell_texts(spec, base))
-
-
-def iter_part_names(spec: CellSpec) -> Iterator[str]:
-    """Every part individual of the cell."""
-    for letter, count in spec.per_kit:
-        for n in range(1, spec.tray_stock(count) + 1):
-            yield f"part_{letter}_{n}"
