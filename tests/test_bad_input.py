@@ -606,3 +606,19 @@ def test_ontology_errors_name_only_the_file_at_fault(
     result, _ = _run(runner, f.argv())
     line = _refused(result.stderr, result.stdout, result.exit_code, bad)
     assert str(f.kitting) not in line
+
+
+@pytest.mark.parametrize(("data", "words"), [
+    (b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR", "not a text file: a NUL byte"),
+    ("@prefix : <http://a#> .\n:x :p \"caf\u00e9\" .\n".encode("latin-1"), "not UTF-8 text"),
+])
+def test_binary_or_wrongly_encoded_file_is_refused(
+    example_copy: Path, runner: CliRunner, data: bytes, words: str
+) -> None:
+    init = example_copy / "init.ttl"
+    (example_copy / "init.owl").unlink()
+    init.write_bytes(data)
+    result = runner.invoke(main, ["compile", str(example_copy), "-o", str(example_copy / "out")])
+    assert result.exit_code == 2
+    assert f"{init}: {words}" in result.stderr
+    assert not (example_copy / "out").exists()

@@ -44,12 +44,26 @@ def detect(data: bytes, path: Path) -> str:
     head = data[:65536].lstrip(b"\xef\xbb\xbf \t\r\n")
     if not head:
         raise LoadError("file is empty", str(path))
+    _require_text(data[:65536], path)
     if head.startswith(b"<") and not head.startswith(b"<http"):
         return _xml_syntax(head, path)
     text = _strip_line_comments(head)
     if re.match(rb"(Prefix|Ontology)\s*\(", text):
         return "ofn"
     return "ntriples" if path.suffix.lower() == ".nt" else "turtle"
+
+
+def _require_text(head: bytes, path: Path) -> None:
+    """Refuse binary files (a NUL byte, or bytes that are not UTF-8) before any parser sees them."""
+    nul = head.find(b"\x00")
+    if nul >= 0:
+        raise LoadError(f"not a text file: a NUL byte at offset {nul} (binary data?)", str(path))
+    try:
+        head.decode("utf-8")
+    except UnicodeDecodeError as e:
+        if e.start < len(head) - 4:  # not just a character cut at the end of the first block
+            raise LoadError(f"not UTF-8 text: byte {e.start} cannot be decoded (binary data, or "
+                            "another encoding?)", str(path)) from None
 
 
 def _strip_line_comments(head: bytes) -> bytes:
