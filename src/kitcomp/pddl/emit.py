@@ -95,7 +95,8 @@ def _comment(out: TextIO, text: str, indent: str) -> None:
         out.write(f"{indent}; {text}\n")
 
 
-def _types_section(out: TextIO, types: tuple[KittingClass, ...], names: NameMap) -> None:
+def write_types(out: TextIO, types: tuple[KittingClass, ...], names: NameMap) -> None:
+    """The :types section: each parent with its children, the roots under `object`."""
     children: defaultdict[str, list[str]] = defaultdict(list)
     for t in types:
         children[t.parent or "object"].append(names.pddl(t.name))
@@ -106,7 +107,8 @@ def _types_section(out: TextIO, types: tuple[KittingClass, ...], names: NameMap)
     out.write("  )\n")
 
 
-def _requirements(domain: Domain) -> str:
+def requirements(domain: Domain) -> str:
+    """The :requirements a domain needs (negative preconditions, numeric fluents)."""
     reqs = [":strips", ":typing"]
     negative = any(
         isinstance(c, Literal) and not c.positive for a in domain.actions for c in a.precondition
@@ -125,8 +127,8 @@ def _signature(params: Iterable[tuple[str, str]], types: NameMap) -> str:
 def write_domain(domain: Domain, out: TextIO, names: Names) -> None:
     """Write the PDDL domain of `domain` to `out`."""
     out.write(f"(define (domain {domain.name})\n")
-    out.write(f"  (:requirements {_requirements(domain)})\n")
-    _types_section(out, domain.types, names.types)
+    out.write(f"  (:requirements {requirements(domain)})\n")
+    write_types(out, domain.types, names.types)
     out.write("  (:predicates\n")
     for p in domain.predicates:
         _comment(out, p.comment, "    ")

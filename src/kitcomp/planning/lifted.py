@@ -216,16 +216,16 @@ def _vars(types: Sequence[str]) -> list[str]:
 
 def lifted_domain_text(ab: Abstraction) -> str:
     """The lifted domain: counted part predicates, actions over group tokens."""
-    from kitcomp.pddl.emit import _requirements, _types_section
+    from kitcomp.pddl.emit import requirements, write_types
 
     domain, n = ab.model.domain, ab.names
     out = io.StringIO()
     out.write(f"(define (domain {domain.name})\n")
-    reqs = _requirements(domain)
+    reqs = requirements(domain)
     if ":numeric-fluents" not in reqs:
         reqs += " :numeric-fluents"
     out.write(f"  (:requirements {reqs})\n")
-    _types_section(out, domain.types, n.types)
+    write_types(out, domain.types, n.types)
     out.write("  (:predicates\n")
     for p in domain.predicates:
         if p.name not in ab.counted:

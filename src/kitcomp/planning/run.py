@@ -87,9 +87,20 @@ UP_ENHSP_DEFAULT = "-h hadd -s gbfs"
 # `sat-hmax`; ENHSP would warn and run gbfs/hadd.
 ENHSP_DEFAULT = "sat-hmrphj"
 # The default for the lifted formulation (kitcomp.planning.lifted), measured the same way on the
-# lifted problems (ENHSP alone; "-h hadd -s gbfs" / sat-hmrphj): 5/10/10 (100 parts) 1.08 / 0.97 s,
-# 5/50/6 (300) 0.87 / 1.10 s, 5/50/20 (1,000) 4.10 / 4.39 s; hadd's plans are 2 steps shorter
-# and start with the tray gripper as in seed Figure 3.
+# lifted (counted) problems:
+#
+#   configuration        a2b2c1   5/50/2      5/10/10     5/50/6       5/50/20
+#                        (12)     (100 parts) (100 parts) (300 parts)  (1,000 parts)
+#   -h hadd -s gbfs      0.32     0.50 (319)  1.09 (391)  1.63 (955)   5.78 (3181)  <- default
+#   sat-hadd             0.32     0.56 (319)  0.98 (391)  1.69 (955)   5.84 (3181)
+#   sat-hmrp             0.30     0.55 (321)  1.05 (393)  1.81 (957)   7.77 (3183)
+#   sat-hmrph            0.30     0.57 (321)  1.04 (393)  1.14 (957)   7.84 (3183)
+#   sat-hmrphj           0.32     0.54 (321)  1.14 (393)  1.17 (957)   9.57 (3183)
+#   sat-hmrpff           0.37     0.84 (321)  13.6 (393)  11.6 (957)   timeout
+#   -h hadd -ha true     0.35     0.55 (319)  2.60 (391)  2.32 (955)   8.61 (3181)
+#
+# sat-hradd, sat-aibr and opt-hmax time out (60 s) from 100 parts on. hadd is fastest or close
+# on every cell, complete (no pruning), and its plans are the shortest.
 ENHSP_LIFTED_DEFAULT = UP_ENHSP_DEFAULT
 # A complete configuration: used to confirm "Problem unsolvable" from a pruning one.
 ENHSP_COMPLETE = UP_ENHSP_DEFAULT
