@@ -332,7 +332,8 @@ def monitor_command(paths: tuple[Path, ...], scenes_dir: Path, plan_file: Path |
     model, knowledge = load_cell_and_knowledge(cell, ontologies, None, None)
     if not scenes_dir.is_dir():
         raise LoadError("not a folder of snapshots", str(scenes_dir))
-    files = sorted(p for p in scenes_dir.iterdir() if p.suffix == ".json")
+    files = sorted(p for p in scenes_dir.iterdir()
+                   if p.suffix == ".json" and p.name != "plan.json")
     if not files:
         raise LoadError("no snapshot (*.json) in this folder", str(scenes_dir))
     classes = knowledge.class_names()

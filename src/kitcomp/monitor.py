@@ -244,8 +244,8 @@ class Monitor:
                 right = state.values.get(g.right, 0.0)
                 holds = {"<": left < right, "<=": left <= right, "=": left == right,
                          ">=": left >= right, ">": left > right}[g.comparator]
-                text = f"({g.comparator} {g.left.function} {g.right.function} " \
-                       f"{' '.join(g.left.args)}): {left:g} {g.comparator} {right:g}"
+                text = (f"({g.comparator} {_term(g.left)} {_term(g.right)}): "
+                        f"{left:g} {g.comparator} {right:g}")
             else:
                 seen = ev.holds(g.atom.predicate, g.atom.args) if all(
                     a in ev.names for a in g.atom.args) else None
@@ -258,6 +258,10 @@ class Monitor:
         self.report.status = "goal reached" if ok else "plan done, goal not reached"
         self._checkpoint([], 0, state, -1, None)
         return self.report
+
+
+def _term(term: FunctionTerm) -> str:
+    return f"({' '.join((term.function, *term.args))})"
 
 
 def initial_state(model: Compiled) -> State:
