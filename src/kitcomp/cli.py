@@ -326,7 +326,8 @@ def monitor_command(paths: tuple[Path, ...], scenes_dir: Path, plan_file: Path |
     from kitcomp.loaders import load_cell_and_knowledge
     from kitcomp.loaders.scene import read_scene
     from kitcomp.model.plan import PlanStep
-    from kitcomp.monitor import Monitor, State, StepRecord, Store, initial_state
+    from kitcomp.model.state import State
+    from kitcomp.monitor import Monitor, StepRecord, Store, initial_state
 
     cell, ontologies = _split_paths(paths)
     model, knowledge = load_cell_and_knowledge(cell, ontologies, None, None)

@@ -20,30 +20,14 @@ from typing import Any
 
 from kitcomp.check import Check, Evaluator, action_literals, diagnose, observe, run_checks
 from kitcomp.errors import KitcompError
-from kitcomp.model import Atom, Comparison, Compiled, FunctionTerm, Literal, NumericEffect
+from kitcomp.model import Comparison, Compiled, FunctionTerm
 from kitcomp.model.knowledge import Knowledge
 from kitcomp.model.plan import PlanResult, PlanStep
 from kitcomp.model.scene import Scene
+from kitcomp.model.state import State, apply, comparison_holds
 
 Planner = Callable[[Compiled], PlanResult]
 SceneSource = Callable[[int, Scene, PlanStep, "State"], Scene | None]
-
-
-@dataclass
-class State:
-    """The symbolic world model: true atoms and numeric values."""
-
-    atoms: set[Atom]
-    values: dict[FunctionTerm, float]
-
-    def to_json(self) -> dict[str, Any]:
-        return {"atoms": sorted([a.predicate, *a.args] for a in self.atoms),
-                "values": sorted([t.function, *t.args, v] for t, v in self.values.items())}
-
-    @classmethod
-    def from_json(cls, doc: dict[str, Any]) -> State:
-        return cls({Atom(a[0], tuple(a[1:])) for a in doc["atoms"]},
-                   {FunctionTerm(v[0], tuple(v[1:-1])): float(v[-1]) for v in doc["values"]})
 
 
 @dataclass
@@ -134,21 +118,16 @@ class Monitor:
                           action_literals(self.knowledge, _text(step), phase), False)
 
     def _apply(self, state: State, step: PlanStep, failed: bool) -> State:
+        """The state after `step`; after a failed one only its bookkeeping literals count."""
         action = self.knowledge.domain.action(step.action)
-        bind = dict(zip((p.name for p in action.parameters), step.args, strict=True))
-        atoms, values = set(state.atoms), dict(state.values)
-        for e in action.effect:
-            if isinstance(e, Literal):
-                atom = Atom(e.atom.predicate, tuple(bind[a] for a in e.atom.args))
-                if failed and atom.predicate in self.spatial:
-                    continue
-                (atoms.add if e.positive else atoms.discard)(atom)
-            elif isinstance(e, NumericEffect) and not failed:
-                term = FunctionTerm(e.term.function, tuple(bind[a] for a in e.term.args))
-                old = values.get(term, 0.0)
-                values[term] = {"increase": old + e.value, "decrease": old - e.value,
-                                "assign": e.value}[e.update]
-        return State(atoms, values)
+        binding = dict(zip((p.name for p in action.parameters), step.args, strict=True))
+        after = state.copy()
+        if failed:
+            apply(after, action, binding, keep=lambda a: a.predicate not in self.spatial,
+                  numeric=False)
+        else:
+            apply(after, action, binding)
+        return after
 
     def _replan(self, state: State) -> list[PlanStep] | None:
         problem = replace(self.model.problem, init=tuple(sorted(state.atoms)),
@@ -240,10 +219,8 @@ class Monitor:
         ok = True
         for g in self.model.problem.goal:
             if isinstance(g, Comparison):
-                left = state.values.get(g.left, 0.0)
-                right = state.values.get(g.right, 0.0)
-                holds = {"<": left < right, "<=": left <= right, "=": left == right,
-                         ">=": left >= right, ">": left > right}[g.comparator]
+                holds = comparison_holds(state, g)
+                left, right = state.values.get(g.left, 0.0), state.values.get(g.right, 0.0)
                 text = (f"({g.comparator} {_term(g.left)} {_term(g.right)}): "
                         f"{left:g} {g.comparator} {right:g}")
             else:
@@ -266,4 +243,4 @@ def _term(term: FunctionTerm) -> str:
 
 def initial_state(model: Compiled) -> State:
     """The init of the problem as a symbolic state."""
-    return State(set(model.problem.init), dict(model.problem.values))
+    return State.initial(model.problem)

@@ -30,7 +30,6 @@ from typing import TYPE_CHECKING, Any
 
 from kitcomp.errors import PlanningError
 from kitcomp.model import (
-    Action,
     Atom,
     Comparison,
     Compiled,
@@ -42,6 +41,7 @@ from kitcomp.model import (
     PlanResult,
     PlanStep,
 )
+from kitcomp.model.state import State, applicable, apply
 from kitcomp.pddl.names import Names
 
 if TYPE_CHECKING:
@@ -307,63 +307,12 @@ def lifted_problem_text(ab: Abstraction) -> str:
 # the faithful problem, simulated
 
 
-@dataclass
-class _State:
-    atoms: set[Atom]
-    values: dict[FunctionTerm, float]
-
-
-
-def _compare(comparator: str, left: float, right: float) -> bool:
-    return {"<": left < right, "<=": left <= right, "=": left == right, ">=": left >= right,
-            ">": left > right}[comparator]
-
-
-def _ground_atom(atom: Atom, binding: dict[str, str]) -> Atom:
-    return Atom(atom.predicate, tuple(binding[a] for a in atom.args))
-
-
-def _ground_term(term: FunctionTerm, binding: dict[str, str]) -> FunctionTerm:
-    return FunctionTerm(term.function, tuple(binding[a] for a in term.args))
-
-
-def _holds(state: _State, action: Action, binding: dict[str, str]) -> bool:
-    for c in action.precondition:
-        if isinstance(c, Literal):
-            if (_ground_atom(c.atom, binding) in state.atoms) != c.positive:
-                return False
-        else:
-            left = state.values.get(_ground_term(c.left, binding))
-            right = state.values.get(_ground_term(c.right, binding))
-            if left is None or right is None or not _compare(c.comparator, left, right):
-                return False
-    return True
-
-
-def _apply(state: _State, action: Action, binding: dict[str, str]) -> None:
-    adds: list[Atom] = []
-    deletes: list[Atom] = []
-    updates: list[NumericEffect] = []
-    for e in action.effect:
-        if isinstance(e, Literal):
-            (adds if e.positive else deletes).append(_ground_atom(e.atom, binding))
-        else:
-            updates.append(e)
-    for u in updates:
-        term = _ground_term(u.term, binding)
-        old = state.values.get(term, 0.0)
-        state.values[term] = {"increase": old + u.value, "decrease": old - u.value,
-                              "assign": u.value}[u.update]
-    state.atoms.difference_update(deletes)
-    state.atoms.update(adds)
-
-
 class BindError(Exception):
     """A lifted step has no concrete part that makes it applicable."""
 
 
 def bind(ab: Abstraction, steps: Sequence[tuple[str, tuple[str, ...]]],
-         state: _State) -> list[PlanStep]:
+         state: State) -> list[PlanStep]:
     """Concrete steps (ontology names) for lifted steps (ontology names, tokens for parts).
 
     `state` is advanced along the way.
@@ -380,8 +329,8 @@ def bind(ab: Abstraction, steps: Sequence[tuple[str, tuple[str, ...]]],
             options = [(*args[:position], m, *args[position + 1:]) for m in members]
         for concrete in options:
             binding = dict(zip(variables, concrete, strict=True))
-            if _holds(state, action, binding):
-                _apply(state, action, binding)
+            if applicable(state, action, binding):
+                apply(state, action, binding)
                 bound.append(PlanStep(action_name, concrete))
                 break
         else:
@@ -425,7 +374,7 @@ def plan_lifted(model: Compiled, planner: str, config: _Config,
     steps: list[PlanStep] = []
     why = ""
     if outcome.status == "solved":
-        state = _State(set(model.problem.init), dict(model.problem.values))
+        state = State.initial(model.problem)
         try:
             steps = bind(ab, _lifted_steps(outcome.plan, ab), state)
         except BindError as e:
