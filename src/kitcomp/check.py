@@ -16,7 +16,16 @@ import numpy as np
 from numpy.typing import NDArray
 
 from kitcomp.errors import ModelError
-from kitcomp.geometry import RCC8, Axis, Direction, bounds_arrays, describe, directions, gaps
+from kitcomp.geometry import (
+    RCC8,
+    Axis,
+    Direction,
+    bounds_arrays,
+    describe,
+    directions,
+    gap_1d,
+    gaps_between,
+)
 from kitcomp.geometry import relations as rcc8_relations
 from kitcomp.model.fmea import FailureMode
 from kitcomp.model.knowledge import Knowledge
@@ -165,7 +174,9 @@ class Evaluator:
         others = [b for b in range(len(self.names)) if b != a]
         if not others:
             return "(no other object)"
-        gaps_a = np.abs(gaps(self._lo, self._hi)[a]).sum(axis=1)
+        row = slice(a, a + 1)
+        gaps_a = np.abs(gaps_between(self._lo[row], self._hi[row], self._lo, self._hi)[0]).sum(
+            axis=1)
         b = min(others, key=lambda o: gaps_a[o])
         return _render(self._explain(formula, a, b, depth=0))
 
@@ -198,9 +209,8 @@ class Evaluator:
 
     def _axis_node(self, f: AxisTest, a: int, b: int) -> dict[str, Any]:
         axis = _AXIS[f.axis]
-        lo_a, hi_a = self._lo[a, axis], self._hi[a, axis]
-        lo_b, hi_b = self._lo[b, axis], self._hi[b, axis]
-        gap = float(max(lo_a, lo_b) - min(hi_a, hi_b))
+        gap = gap_1d(float(self._lo[a, axis]), float(self._hi[a, axis]),
+                     float(self._lo[b, axis]), float(self._hi[b, axis]))
         actual = describe(axis, RCC8(int(self.codes[a, b, axis])), gap)
         direction = Direction(int(self.dirs[a, b, axis])).name.title()
         return {"name": f.name, "actual": actual, "direction": direction, "gap": round(gap, 6)}

@@ -70,9 +70,6 @@ def _add(a: Sequence[float], b: Sequence[float]) -> tuple[float, float, float]:
     return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
 
 
-def _top(o: SceneObject) -> tuple[float, float, float]:
-    return ((o.lo[0] + o.hi[0]) / 2, (o.lo[1] + o.hi[1]) / 2, o.hi[2])
-
 
 def _down_and_up(at: tuple[float, float, float], step: int, middle: list[Command],
                  height: float = APPROACH) -> list[Command]:
@@ -90,7 +87,7 @@ def place_point(knowledge: Knowledge, dest: SceneObject, height: float,
                 slot: int) -> tuple[float, float, float]:
     """Where the tool point (the top of a held object `height` tall) goes to set it down on or in
     `dest`; the `slot`-th thing put into a container goes to its own place."""
-    x, y, _ = _top(dest)
+    x, y, _ = dest.top
     if is_container(knowledge, dest):
         x += ((slot % 3) - 1) * SLOT[0]
         y += ((slot // 3) % 3 - 1) * SLOT[1]
@@ -123,7 +120,7 @@ def _step_commands(cell: _Cell, step: PlanStep, number: int) -> list[Command]:
     target = cell.obj(binding[words[1]], step)
     if kind == "pick":
         grasp = 1.0 if cell.vacuum() else 0.0
-        out += _down_and_up(_top(target), number, [Command("SetEndEffector", number,
+        out += _down_and_up(target.top, number, [Command("SetEndEffector", number,
                                                            setting=grasp)])
         cell.held = target.name
     elif kind == "place":
@@ -132,17 +129,17 @@ def _step_commands(cell: _Cell, step: PlanStep, number: int) -> list[Command]:
         point = _place_point(cell, target, held)
         out += _down_and_up(point, number, [Command("SetEndEffector", number, setting=release)])
         if held is not None:
-            top = _top(held)
+            top = held.top
             cell.move(held.name, (point[0] - top[0], point[1] - top[1], point[2] - top[2]))
         cell.held = None
     elif kind in ("tool-on", "tool-off"):
         change = "CloseToolChanger" if kind == "tool-on" else "OpenToolChanger"
-        out += _down_and_up(_top(target), number, [Command(change, number)])
+        out += _down_and_up(target.top, number, [Command(change, number)])
         tools = [a for p, a in binding.items()
                  if domain.is_subtype(action.parameter_type(p), "EndEffector")]
         cell.tool = (tools[0] if tools else None) if kind == "tool-on" else None
     else:  # look
-        x, y, z = _top(target)
+        x, y, z = target.top
         out.append(Command("MoveTo", number, ToolPose((x, y, z + LOOK_HEIGHT))))
     return out
 

@@ -38,12 +38,6 @@ def _sub(a: Sequence[float], b: Sequence[float]) -> Vec:
     return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
 
 
-def _bottom(o: SceneObject) -> Vec:
-    return ((o.lo[0] + o.hi[0]) / 2, (o.lo[1] + o.hi[1]) / 2, o.lo[2])
-
-
-def _top(o: SceneObject) -> Vec:
-    return ((o.lo[0] + o.hi[0]) / 2, (o.lo[1] + o.hi[1]) / 2, o.hi[2])
 
 
 @dataclass
@@ -108,10 +102,10 @@ class Twin:
 
     def _robot_to(self, tool_point: Vec) -> None:
         """Move the robot (and what it carries) so its tool point (bottom centre) is there."""
-        self._move(self._carried(), _sub(tool_point, _bottom(self.get(self.robot))))
+        self._move(self._carried(), _sub(tool_point, self.get(self.robot).bottom))
 
     def _attach(self, name: str) -> None:
-        self._move(self._group(name), _sub(_bottom(self.get(self.robot)), _bottom(self.get(name))))
+        self._move(self._group(name), _sub(self.get(self.robot).bottom, self.get(name).bottom))
 
     def step(self, step: PlanStep, failure: str = "") -> None:
         """Carry out `step` (with `failure` "drop": the held object lands beside its place)."""
@@ -125,18 +119,18 @@ class Twin:
         if kind == "tool-on":
             tools = [a for p, a in binding.items()
                      if self.knowledge.domain.is_subtype(action.parameter_type(p), "EndEffector")]
-            self._robot_to(_add(_top(target), (0, 0, APPROACH)))
+            self._robot_to(_add(target.top, (0, 0, APPROACH)))
             self.tool = tools[0]
             self._attach(self.tool)
         elif kind == "tool-off" and self.tool is not None:
             tool, self.tool = self.tool, None
-            self._move(self._group(tool), _sub(_bottom(target), _bottom(self.get(tool))))
-            self._robot_to(_add(_top(target), (0, 0, APPROACH)))
+            self._move(self._group(tool), _sub(target.bottom, self.get(tool).bottom))
+            self._robot_to(_add(target.top, (0, 0, APPROACH)))
         elif kind == "pick":
-            self._robot_to(_add(_top(target), (0, 0, APPROACH)))
+            self._robot_to(_add(target.top, (0, 0, APPROACH)))
             self.held = target.name
             self._move(self._group(target.name),
-                       _sub(_bottom(self.get(self.robot)), _top(target)))
+                       _sub(self.get(self.robot).bottom, target.top))
         elif kind == "place" and self.held is not None:
             self._place(target, failure == "drop")
 
@@ -151,10 +145,10 @@ class Twin:
             x = dest.hi[0] + 0.05 + (held.hi[0] - held.lo[0]) / 2
             floor = dest.lo[2]
         group = self._group(held.name)
-        self._move(group, _sub((x, y, floor), _bottom(held)))
+        self._move(group, _sub((x, y, floor), held.bottom))
         self._rest_on(held.name, dest.name)
         self.held = None
-        self._robot_to(_add(_top(self.get(held.name)), (0, 0, APPROACH)))
+        self._robot_to(_add(self.get(held.name).top, (0, 0, APPROACH)))
 
 
 def scene_json(scene: Scene, description: str = "") -> dict[str, Any]:
@@ -164,10 +158,10 @@ def scene_json(scene: Scene, description: str = "") -> dict[str, Any]:
     for o in scene.objects:
         size = _sub(o.hi, o.lo)
         ref = o.ref if o.ref in scene.names else "world"
-        origin = _bottom(scene.get(ref)) if ref != "world" else (0.0, 0.0, 0.0)
+        origin = scene.get(ref).bottom if ref != "world" else (0.0, 0.0, 0.0)
         objects.append({
             "name": o.name, "class": o.cls,
-            "pose": {"ref": ref, "point": [round(v, 6) for v in _sub(_bottom(o), origin)],
+            "pose": {"ref": ref, "point": [round(v, 6) for v in _sub(o.bottom, origin)],
                      "x_axis": [1, 0, 0], "z_axis": [0, 0, 1]},
             "shape": {"box": {"length": round(size[0], 6), "width": round(size[1], 6),
                               "height": round(size[2], 6)}},

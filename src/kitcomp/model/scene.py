@@ -67,6 +67,16 @@ class SceneObject:
         return ((self.lo[0] + self.hi[0]) / 2.0, (self.lo[1] + self.hi[1]) / 2.0,
                 (self.lo[2] + self.hi[2]) / 2.0)
 
+    @property
+    def top(self) -> Vec3:
+        """The centre of the top face of the world bounds (where a tool grasps it)."""
+        return ((self.lo[0] + self.hi[0]) / 2.0, (self.lo[1] + self.hi[1]) / 2.0, self.hi[2])
+
+    @property
+    def bottom(self) -> Vec3:
+        """The centre of the bottom face of the world bounds (where it rests)."""
+        return ((self.lo[0] + self.hi[0]) / 2.0, (self.lo[1] + self.hi[1]) / 2.0, self.lo[2])
+
 
 @dataclass(frozen=True)
 class Scene:
