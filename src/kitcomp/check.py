@@ -88,12 +88,24 @@ class Evaluator:
         self.codes = rcc8_relations(lo, hi, scene.tolerance)
         self.dirs = directions(lo, hi, scene.tolerance)
         self._lo, self._hi = lo, hi
-        self._relations: dict[str, Table] = {}
+        self._tables: dict[Formula, Table] = {}
         self._off_diagonal = ~np.eye(len(self.names), dtype=bool)
 
     # --------------------------------------------------------------- tables
     def table(self, formula: Formula) -> Table:
-        """The N-by-N truth table of `formula` over every ordered pair of objects."""
+        """The N-by-N truth table of `formula` over every ordered pair of objects.
+
+        Computed once per scene for each (sub)formula, so a relation shared by many predicates,
+        or a predicate asked of many bindings, costs one table.
+        """
+        known = self._tables.get(formula)
+        if known is None:
+            known = self._compute(formula)
+            known.setflags(write=False)
+            self._tables[formula] = known
+        return known
+
+    def _compute(self, formula: Formula) -> Table:
         if isinstance(formula, AxisTest):
             return self._axis_table(formula)
         if isinstance(formula, RelationUse):
@@ -107,10 +119,8 @@ class Evaluator:
         return self._shift_table(formula)
 
     def relation_table(self, name: str) -> Table:
-        """The truth table of intermediate relation `name` (computed once per scene)."""
-        if name not in self._relations:
-            self._relations[name] = self.table(self.knowledge.spatial.relation(name).formula)
-        return self._relations[name]
+        """The truth table of intermediate relation `name`."""
+        return self.table(self.knowledge.spatial.relation(name).formula)
 
     def _axis_table(self, test: AxisTest) -> Table:
         axis = _AXIS[test.axis]
