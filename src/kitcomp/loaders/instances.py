@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Container
+
 from kitcomp.errors import ModelError
 from kitcomp.loaders import occurrences as occ
 from kitcomp.loaders import vocab as v
@@ -84,7 +86,7 @@ def _objects(
     return found
 
 
-def _is_kind(graph: Graph, iri: str, kinds: dict[str, object], props: set[str]) -> bool:
+def _is_kind(graph: Graph, iri: str, kinds: Container[str], props: set[str]) -> bool:
     return bool(graph.predicates(iri) & props) or any(t in kinds for t in graph.types(iri))
 
 
@@ -94,9 +96,9 @@ def _init_facts(
     atoms: list[Atom] = []
     values: dict[FunctionTerm, float] = {}
     for iri in graph.iter_subjects():
-        if _is_kind(graph, iri, schema.predicates, _PREDICATE_PROPS):  # type: ignore[arg-type]
+        if _is_kind(graph, iri, schema.predicates, _PREDICATE_PROPS):
             atoms.append(occ.atom(schema, graph, iri, table, _INIT_ROLE))
-        elif _is_kind(graph, iri, schema.functions, _FUNCTION_PROPS):  # type: ignore[arg-type]
+        elif _is_kind(graph, iri, schema.functions, _FUNCTION_PROPS):
             term = occ.term(schema, graph, iri, table, _INIT_ROLE)
             value = occ.number(graph, iri, v.FUNCTION_VALUE, "hasFunction_Value")
             if term in values and values[term] != value:
@@ -117,6 +119,6 @@ def _goal(
     for iri in graph.iter_subjects():
         if v.FUNCTION_BOOL in graph.types(iri):
             found.append(occ.comparison(schema, graph, iri, table, role))
-        elif _is_kind(graph, iri, schema.predicates, _PREDICATE_PROPS):  # type: ignore[arg-type]
+        elif _is_kind(graph, iri, schema.predicates, _PREDICATE_PROPS):
             found.append(Literal(occ.atom(schema, graph, iri, table, role), True))
     return found
