@@ -126,16 +126,19 @@ def _variable(action: str, param: str) -> str:
     return name[len(prefix):] if name.startswith(prefix) else name.rsplit(".", 1)[-1]
 
 
-def parameter_table(schema: Schema, action: str) -> dict[str, occ.Binding]:
-    """Parameter IRI → its variable name and class, for the occurrences of `action`."""
-    return {p: occ.Binding(_variable(action, p), t) for t, p in _parameters(schema, action)}
+def parameter_table(schema: Schema, action: str,
+                    params: list[tuple[str, str]] | None = None) -> dict[str, occ.Binding]:
+    """Parameter IRI → its variable name and class, for the occurrences of `action`
+    (`params`: the action's (type, parameter) pairs when already read)."""
+    pairs = params if params is not None else _parameters(schema, action)
+    return {p: occ.Binding(_variable(action, p), t) for t, p in pairs}
 
 
 def read_action(schema: Schema, iri: str, negatives: Negatives) -> Action:
     """One soap:Action as a model Action."""
     graph = schema.graph
     params = _parameters(schema, iri)
-    table = parameter_table(schema, iri)
+    table = parameter_table(schema, iri, params)
     role = f"a parameter of action {local_name(iri)}"
     pre = _one(graph, iri, v.HAS_PRECONDITION)
     eff = _one(graph, iri, v.HAS_EFFECT)
