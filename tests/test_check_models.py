@@ -178,3 +178,22 @@ def test_a_missing_file_is_bad_input(runner: CliRunner, tmp_path: Path) -> None:
     assert result.exit_code == 2
     assert len(result.stderr.splitlines()) == 1
     assert str(tmp_path / "none.xsd") in result.stderr
+
+
+def test_the_report_is_the_same_whatever_the_hash_seed() -> None:
+    """Two runs on the SOAP ontology (many differences) print the same lines in the same order."""
+    import os
+    import subprocess
+    import sys
+
+    def run(seed: str) -> str:
+        env = {**os.environ, "PYTHONHASHSEED": seed}
+        done = subprocess.run([sys.executable, "-m", "kitcomp.cli", "check-models", "--owl",
+                               str(ONTOLOGIES / "soap.owl")], capture_output=True, text=True,
+                              env=env, check=False)
+        assert done.returncode == 1, done.stderr
+        return done.stdout
+
+    first, second = run("1"), run("2")
+    assert first.count("\n") > 10
+    assert first == second

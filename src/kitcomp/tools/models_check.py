@@ -118,15 +118,16 @@ def _bounds(graph: Graph, nodes: list[str], functional: bool) -> tuple[int, int,
         if most is not None:
             high = most if high == UNBOUNDED else min(high, most)
         fillers += [local_name(str(f)) for k in _FILLERS for f in graph.objects(node, OWL + k)]
-    return low, high, fillers
+    return low, high, sorted(set(fillers))
 
 
 def owl_classes(graph: Graph) -> tuple[dict[str, ClassInfo], list[str]]:
     """The classes of an ontology graph with their attributes, and what cannot be mapped."""
     problems: list[str] = []
-    names = {c for c in graph.instances(OWL + "Class") if not is_blank(c)}
-    names |= {s for s in graph.iter_subjects() if not is_blank(s) and
-              any(isinstance(p, str) and not is_blank(p) for p in graph.objects(s, _SUBCLASS_OF))}
+    names = sorted({c for c in graph.instances(OWL + "Class") if not is_blank(c)} |
+                   {s for s in graph.iter_subjects() if not is_blank(s) and
+                    any(isinstance(p, str) and not is_blank(p)
+                        for p in graph.objects(s, _SUBCLASS_OF))})
     by_local = {local_name(c): c for c in names}
     attributes: dict[str, dict[str, Attribute]] = {local_name(c): {} for c in names}
     restrictions = {local_name(c): _restrictions(graph, c) for c in names}
@@ -135,7 +136,7 @@ def owl_classes(graph: Graph) -> tuple[dict[str, ClassInfo], list[str]]:
     for prop, kind in sorted(set(props)):
         name = local_name(prop)
         match = _PROPERTY.match(name)
-        domains = [local_name(str(d)) for d in graph.objects(prop, RDFS + "domain")]
+        domains = sorted(local_name(str(d)) for d in graph.objects(prop, RDFS + "domain"))
         if match is None:
             problems.append(f"property {name}: not named has<Class>_<Attribute>; it cannot be "
                             "mapped to an XML element")
@@ -147,7 +148,7 @@ def owl_classes(graph: Graph) -> tuple[dict[str, ClassInfo], list[str]]:
         if cls not in attributes:
             problems.append(f"property {name}: no class {cls} in the ontology")
             continue
-        ranges = [local_name(str(r)) for r in graph.objects(prop, RDFS + "range")]
+        ranges = sorted(local_name(str(r)) for r in graph.objects(prop, RDFS + "range"))
         functional = OWL + "FunctionalProperty" in graph.types(prop)
         low, high, fillers = _bounds(graph, restrictions[cls].pop(prop, []), functional)
         for filler in fillers:
@@ -156,12 +157,12 @@ def owl_classes(graph: Graph) -> tuple[dict[str, ClassInfo], list[str]]:
                                 f"rdfs:range {ranges[0]}")
         attributes[cls][attribute] = Attribute(kind, ranges[0] if ranges else "", low, high,
                                                f"<{prop}>")
-    for cls, left in restrictions.items():
+    for cls, left in sorted(restrictions.items()):
         for prop in sorted(left):
             problems.append(f"class {cls}: restricts {local_name(prop)}, a property of another "
                             "class (the XML Schema cannot restrict an inherited element)")
     classes = {}
-    for cls, iri in by_local.items():
+    for cls, iri in sorted(by_local.items()):
         parents = sorted(local_name(str(p)) for p in graph.objects(iri, _SUBCLASS_OF)
                          if isinstance(p, str) and not is_blank(p))
         if len(parents) > 1:
