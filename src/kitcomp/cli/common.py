@@ -10,11 +10,18 @@ import warnings
 from collections.abc import Callable
 from functools import wraps
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import click
 
 from kitcomp.errors import KitcompError, KitcompWarning, LoadError
+
+if TYPE_CHECKING:
+    from kitcomp.model.plan import PlanResult, PlanStep
+    from kitcomp.model.problem import Compiled
+    from kitcomp.model.scene import Scene
+
+    Planner = Callable[[Compiled], PlanResult]
 
 EXIT_FAILED_CHECK = 1
 
@@ -26,7 +33,25 @@ EXIT_INTERNAL = 3
 #: that SIGPIPE ended (128 + 13), and nothing on stderr.
 EXIT_BROKEN_PIPE = 141
 
+#: The exit status for each planner status: solved 0, unsolvable 1, time-out 4, error 5.
+PLAN_EXIT = {"solved": 0, "unsolvable": 1, "timeout": 4, "error": 5}
+
 F = TypeVar("F", bound=Callable[..., Any])
+
+
+class PlannerStopped(Exception):
+    """A command needed a plan and the planner gave none: it exits with the planner's status."""
+
+    def __init__(self, result: PlanResult) -> None:
+        super().__init__(result.status)
+        self.result = result
+
+    def line(self) -> str:
+        """`the planner timed out: no plan within 0.01 s (lifted)`."""
+        said = {"timeout": "the planner timed out", "error": "the planner failed",
+                "unsolvable": "the planner proved the goal unsolvable"}
+        head = said.get(self.result.status, f"the planner says {self.result.status}")
+        return head + (f": {self.result.message}" if self.result.message else "")
 
 
 def reported(func: F) -> F:
@@ -50,6 +75,12 @@ def reported(func: F) -> F:
                 echo_json(error_json(e))
             click.echo(f"kitcomp: {e.message()}", err=True)
             sys.exit(EXIT_BAD_INPUT)
+        except PlannerStopped as e:
+            if kwargs.get("as_json"):
+                echo_json({"error": {"kind": "planning", "file": None, "where": None,
+                                     "what": e.line()}})
+            click.echo(f"kitcomp: {e.line()}", err=True)
+            sys.exit(PLAN_EXIT.get(e.result.status, EXIT_INTERNAL))
         except click.exceptions.Exit:
             raise
         except Exception as e:  # a bug, not bad input: one line unless debugging
@@ -241,33 +272,35 @@ def mesh_outside() -> bool:
     return bool(ctx is not None and ctx.meta.get("kitcomp.mesh_outside"))
 
 
-def read_scene_file(path: Path, known_classes: set[str] | None = None) -> Any:
-    """A scene.json or workstation XML file as a Scene; its warnings go to stderr."""
+def read_scene_file(path: Path, known_classes: set[str] | None = None) -> Scene:
+    """A scene.json or workstation XML file as a Scene; its warnings go to stderr (unless -q)."""
+    from kitcomp.cli.feedback import say
     from kitcomp.loaders.scene import read_any_scene
 
     snapshot, warnings = read_any_scene(path, known_classes, mesh_outside=mesh_outside())
     for warning in warnings:
-        click.echo(f"kitcomp: warning: {warning}", err=True)
+        say(f"kitcomp: warning: {warning}")
     return snapshot
 
 
-def planner_for(planner: str, configuration: str | None, timeout: float | None) -> Any:
+def planner_for(planner: str, configuration: str | None, timeout: float | None) -> Planner:
     """A planner for the monitor and the twin: the library's default formulation."""
     from kitcomp import planning
 
-    def run(model: Any) -> Any:
+    def run(model: Compiled) -> PlanResult:
         return planning.plan(model, planner, configuration, timeout)
 
     return run
 
 
-def load_plan(plan_file: Path | None, model: Any, planner: Any) -> list[Any]:
-    """The steps of `plan_file`, or of a new plan when none is given."""
+def load_plan(plan_file: Path | None, model: Compiled, planner: Planner) -> list[PlanStep]:
+    """The steps of `plan_file`, or of a new plan when none is given (PlannerStopped when the
+    planner gives none: the command exits with the planner's status)."""
     if plan_file is not None:
         from kitcomp.planning.plans import read_cell_plan
 
         return list(read_cell_plan(plan_file, model))
     result = planner(model)
     if not result.solved:
-        raise KitcompError(f"no plan to run: the planner says {result.status} {result.message}")
+        raise PlannerStopped(result)
     return list(result.steps)

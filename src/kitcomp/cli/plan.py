@@ -15,6 +15,7 @@ from kitcomp.cli.common import (
     GOAL_OPTION,
     INIT_OPTION,
     JSON_OPTION,
+    PLAN_EXIT,
     TRUST_OPTION,
     Seconds,
     echo_json,
@@ -24,8 +25,6 @@ from kitcomp.cli.common import (
 )
 from kitcomp.cli.feedback import progress_shown, say
 from kitcomp.errors import KitcompError
-
-PLAN_EXIT = {"solved": 0, "unsolvable": 1, "timeout": 4, "error": 5}
 
 
 @click.command("plan")
