@@ -80,3 +80,39 @@ def test_bad_run_arguments(runner: CliRunner, tmp_path: Path) -> None:
     result = _monitor(runner, tmp_path / "missing", tmp_path / "out")
     assert result.exit_code == 2
     assert "not a folder of snapshots" in result.stderr
+
+
+def _first_snapshots(tmp_path: Path, count: int) -> Path:
+    scenes = tmp_path / "scenes"
+    scenes.mkdir()
+    for snapshot in sorted(RUN.glob("*.json"))[:count]:
+        shutil.copy(snapshot, scenes)
+    return scenes
+
+
+def test_the_report_ends_with_one_newline_as_text_and_as_json(runner: CliRunner,
+                                                             tmp_path: Path) -> None:
+    scenes = _first_snapshots(tmp_path, 3)
+    text = _monitor(runner, scenes, tmp_path / "text")
+    assert text.exit_code == 1, text.output + text.stderr
+    assert text.stdout.endswith("\n") and not text.stdout.endswith("\n\n")
+    assert text.stdout == (tmp_path / "text" / "report.txt").read_text()
+    as_json = _monitor(runner, scenes, tmp_path / "json", "--json")
+    assert as_json.exit_code == 1
+    assert as_json.stdout.endswith("}\n")
+    assert json.loads(as_json.stdout)["status"] == "waiting"
+
+
+@needs_java
+@pytest.mark.parametrize("as_json", [False, True])
+def test_a_planner_time_out_before_the_run_exits_4(runner: CliRunner, tmp_path: Path,
+                                                   as_json: bool) -> None:
+    out = tmp_path / "out"
+    result = runner.invoke(main, ["monitor", str(EXAMPLE), "--scenes", str(RUN), "-o", str(out),
+                                  "--timeout", "0.01", *(["--json"] if as_json else [])])
+    assert result.exit_code == 4, result.output + result.stderr
+    (line,) = result.stderr.splitlines()
+    assert line.startswith("kitcomp: the planner timed out: no plan within 0.01 s")
+    if as_json:
+        assert json.loads(result.stdout)["error"]["kind"] == "planning"
+    assert not out.exists()

@@ -80,3 +80,41 @@ def test_snapshots_of_the_twin_read_back_the_same(knowledge: Knowledge) -> None:
     again = parse_scene(json.dumps(scene_json(twin.scene)), "twin.json")
     for a, b in zip(twin.scene.objects, again.objects, strict=True):
         assert a.name == b.name and a.lo == pytest.approx(b.lo) and a.hi == pytest.approx(b.hi)
+
+
+def test_simulate_starts_from_a_workstation_xml_file(tmp_path: Path) -> None:
+    from click.testing import CliRunner
+
+    from kitcomp.cli import main
+
+    out = tmp_path / "out"
+    result = CliRunner().invoke(main, ["simulate", str(EXAMPLE), "--scene",
+                                       str(EXAMPLE / "workstation.xml"), "--plan", str(PLAN),
+                                       "--steps", "2", "-o", str(out)])
+    assert result.exit_code == 0, result.stderr
+    assert sorted(p.name for p in out.glob("*.json")) == [
+        "000-initial.json", "001-attach-eff.json", "002-take-kit-tray.json"]
+
+
+def test_a_planner_time_out_in_simulate_exits_4_and_writes_nothing(tmp_path: Path) -> None:
+    import shutil
+
+    from click.testing import CliRunner
+
+    from kitcomp.cli import main
+
+    if shutil.which("java") is None:
+        pytest.skip("the planner needs Java")
+    out = tmp_path / "out"
+    result = CliRunner().invoke(main, ["simulate", str(EXAMPLE), "--scene",
+                                       str(EXAMPLE / "scenes" / "00-initial.json"),
+                                       "--timeout", "0.01", "-o", str(out)])
+    assert result.exit_code == 4, result.stderr
+    assert result.stderr.startswith("kitcomp: the planner timed out: no plan within 0.01 s")
+    assert not out.exists()
+    given = CliRunner().invoke(main, ["simulate", str(EXAMPLE), "--scene",
+                                      str(EXAMPLE / "scenes" / "00-initial.json"), "--plan",
+                                      str(PLAN), "--timeout", "5", "-o", str(out)])
+    assert given.exit_code == 2
+    assert given.stderr == "kitcomp: --timeout is for the planner; with --plan nothing is " \
+        "planned\n"

@@ -5,7 +5,7 @@ from __future__ import annotations
 import re
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import click
 
@@ -26,6 +26,10 @@ from kitcomp.cli.render import report_table
 from kitcomp.cli.report_page import report_html
 from kitcomp.errors import KitcompError, LoadError
 
+if TYPE_CHECKING:
+    from kitcomp.execution.records import StepRecord
+    from kitcomp.model.knowledge import Knowledge
+
 
 @click.command("simulate")
 @click.argument("paths", nargs=-1, type=click.Path(path_type=Path))
@@ -36,30 +40,38 @@ from kitcomp.errors import KitcompError, LoadError
 @click.option("--fail", "fail", metavar="STEP:drop",
               help="At this step, drop the held object beside its destination.")
 @click.option("--steps", "limit", type=click.IntRange(0), help="Stop after this many steps.")
+@click.option("--timeout", type=Seconds(), default=None,
+              help="Seconds the planner may run (without --plan).")
 @click.option("-o", "--out", "out", type=click.Path(path_type=Path), required=True,
               help="Folder for the snapshots (and plan.txt).")
 @JSON_OPTION
 @MESH_OPTION
 @reported
 def simulate_command(paths: tuple[Path, ...], scene: Path, plan_file: Path | None,
-                     fail: str | None, limit: int | None, out: Path, as_json: bool) -> None:
-    """Dry-run a plan on a digital twin and write the snapshot after each step."""
+                     fail: str | None, limit: int | None, timeout: float | None, out: Path,
+                     as_json: bool) -> None:
+    """Dry-run a plan on a digital twin and write the snapshot after each step.
+
+    Exit status: 0 simulated, 2 bad input; without --plan, 1 when the goal is proven
+    unsolvable, 4 when the planner times out, 5 when it fails.
+    """
     import json
 
     from kitcomp.execution.twin import scene_json, simulate, twin_for
     from kitcomp.fileio import write_texts
     from kitcomp.loaders import load_cell_and_knowledge
-    from kitcomp.loaders.scene import read_scene
 
+    if plan_file is not None and timeout is not None:
+        raise KitcompError("--timeout is for the planner; with --plan nothing is planned")
     cell, ontologies = split_paths(paths)
     model, knowledge = load_cell_and_knowledge(cell, ontologies, None, None)
-    steps = load_plan(plan_file, model, planner_for("enhsp", None, None))
+    steps = load_plan(plan_file, model, planner_for("enhsp", None, timeout))
     fail_step, failure = _parse_fail(fail)
     run_steps = len(steps) if limit is None else min(limit, len(steps))
     if fail is not None and not 1 <= fail_step <= run_steps:
         raise KitcompError(f"--fail {fail}: step {fail_step} is not one of the {run_steps} steps "
                            f"simulated (1 to {run_steps})")
-    start = read_scene(scene, knowledge.class_names(), mesh_outside=mesh_outside())
+    start = read_scene_file(scene, knowledge.class_names())
     twin = twin_for(start, knowledge, model.problem.init)
     texts = {"000-initial.json": json.dumps(scene_json(twin.scene, "initial"), indent=1)}
     chosen = steps[:limit] if limit is not None else steps
@@ -112,7 +124,8 @@ MONITOR_EXIT = {"goal-reached": 0, "timeout": 4, "error": 5}
 @click.option("--timeout", type=Seconds(), default=60.0,
               show_default=True, help="Seconds each (re-)planning may take.")
 @click.option("-o", "--out", "out", type=click.Path(path_type=Path), required=True,
-              help="Folder for report.json, report.txt and the world model world.sqlite.")
+              help="Folder for report.json, report.txt, report.html and the world model "
+                   "world.sqlite.")
 @JSON_OPTION
 @MESH_OPTION
 @reported
@@ -122,7 +135,9 @@ def monitor_command(paths: tuple[Path, ...], scenes_dir: Path, plan_file: Path |
     """Run a plan against snapshots: check before and after each step, name failures, recover.
 
     A failure mode's canned remedy is carried out next; where none exists the monitor re-plans
-    from the snapshot. Exit status 0 when the goal is reached, 1 when the run stopped short.
+    from the snapshot. Exit status 0 when the goal is reached, 1 when the run stopped short
+    (or the goal is proven unsolvable), 2 bad input, 4 when the planner timed out and 5 when it
+    failed (planning first, or re-planning).
     The whole plan is checked against the cell before its first step. The world model is kept
     in OUT/world.sqlite; --resume goes on with it (refused when there is none, when it is
     damaged, or when --plan names another plan: --restart starts over with that plan).
@@ -162,26 +177,28 @@ def monitor_command(paths: tuple[Path, ...], scenes_dir: Path, plan_file: Path |
                        lambda r: _step_picture(r, knowledge, classes))
     write_texts(out, {"report.json": json.dumps(report.to_json(), indent=2) + "\n",
                       "report.txt": table, "report.html": page})
-    click.echo(json.dumps(report.to_json(), indent=2) if as_json else table, nl=not as_json)
+    if as_json:
+        echo_json(report.to_json())
+    else:
+        click.echo(table, nl=False)
     sys.exit(MONITOR_EXIT.get(report.status, 1))
 
 
-def _step_picture(record: Any, knowledge: Any, classes: set[str]) -> tuple[bytes | None, str]:
+def _step_picture(record: StepRecord, knowledge: Knowledge, classes: set[str]
+                  ) -> tuple[bytes | None, str]:
     """The picture of a failed step on the scene it failed on, and what failed."""
-    from kitcomp.errors import KitcompError
     from kitcomp.execution.monitor import TWIN_SOURCE
     from kitcomp.loaders.scene import read_scene
     from kitcomp.perception.checks import action_literals, run_checks
     from kitcomp.perception.evaluate import Evaluator
     from kitcomp.perception.plot import caption, scene_png
 
-    phase, name = ("pre", "pre") if record.pre is not None and record.pre.failed else (
-        "post", "post")
-    checked = getattr(record, name)
-    if checked.scene == TWIN_SOURCE or not Path(checked.scene).is_file():
+    phase = "pre" if record.pre is not None and record.pre.failed else "post"
+    checked = record.pre if phase == "pre" else record.post
+    if checked is None or checked.scene == TWIN_SOURCE or not Path(checked.scene).is_file():
         return None, f"checked on the digital twin ({phase}); no snapshot to draw"
     try:
-        scene = read_scene(Path(checked.scene), classes)
+        scene = read_scene(Path(checked.scene), classes, mesh_outside=mesh_outside())
         checks = run_checks(Evaluator(knowledge, scene),
                             action_literals(knowledge, record.step, phase), True)
         return scene_png(scene, checks, f"step {record.number}: {record.action} ({phase})"), \
@@ -244,5 +261,5 @@ def commands_command(plan_file: Path, scene: Path, out: Path | None, schema: Pat
             click.echo(f"    {number:>4} {describe(command)}")
     if out is not None:
         valid = ", valid against the schema" if schema is not None else ""
-        click.echo(f"{out}: CRCL program of {len(commands)} commands for {len(steps)} "
-                   f"plan steps{valid}")
+        done(f"{out}: CRCL program of {len(commands)} commands for {len(steps)} "
+             f"plan steps{valid}")
