@@ -81,3 +81,22 @@ def test_quiet_drops_the_lines_that_only_say_what_was_written(runner: CliRunner,
     quiet = runner.invoke(main, ["compile", str(EXAMPLE), "-o", str(tmp_path / "b"), "-q"])
     assert quiet.exit_code == 0 and quiet.stdout == "" and quiet.stderr == ""
     assert (tmp_path / "b" / "domain.pddl").is_file()
+
+
+def test_quiet_silences_scene_and_convert_warnings_and_the_commands_summary(
+        runner: CliRunner, tmp_path: Path) -> None:
+    workstation = EXAMPLE / "workstation.xml"  # in no namespace: read with a warning
+    plan = Path(__file__).parent / "data" / "a2b2c1-plan.txt"
+    args = ["commands", str(plan), "--scene", str(workstation), "-o", str(tmp_path / "p.xml")]
+    loud = runner.invoke(main, args)
+    assert loud.exit_code == 0, loud.stderr
+    assert "kitcomp: warning: " in loud.stderr
+    assert f"{tmp_path / 'p.xml'}: CRCL program of " in loud.stdout
+    quiet = runner.invoke(main, [*args, "-q"])
+    assert quiet.exit_code == 0 and quiet.stderr == ""
+    assert ": CRCL program of " not in quiet.stdout
+    assert "attach-eff robot_1" in quiet.stdout  # the program itself is still listed
+    convert = ["convert", str(workstation), "-o", str(tmp_path / "scene.json")]
+    assert "kitcomp: warning: " in runner.invoke(main, convert).stderr
+    quiet = runner.invoke(main, ["-q", *convert])
+    assert quiet.exit_code == 0 and quiet.stdout == "" and quiet.stderr == ""

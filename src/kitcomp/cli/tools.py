@@ -8,8 +8,9 @@ from pathlib import Path
 import click
 
 from kitcomp.cli.common import EXIT_FAILED_CHECK, JSON_OPTION, echo_json, reported
-from kitcomp.cli.feedback import done
+from kitcomp.cli.feedback import done, say
 from kitcomp.errors import LoadError
+from kitcomp.tools.formats import FORMATS, LABEL, SUFFIX
 
 
 @click.command("generate")
@@ -78,7 +79,7 @@ def check_models_command(owl: Path | None, xsd: Path | None, as_json: bool) -> N
 @click.argument("source", type=click.Path(path_type=Path))
 @click.option("-o", "--out", "out", type=click.Path(path_type=Path), required=True,
               help="File to write (or a folder: the source's name with the new suffix).")
-@click.option("--to", "to", type=click.Choice(["xml", "owl", "scene"]),
+@click.option("--to", "to", type=click.Choice(FORMATS),
               help="Format to write (default: from the output's suffix, else the other one of "
                    "OWL and XML).")
 @click.option("--ontology", "ontologies", multiple=True, type=click.Path(path_type=Path),
@@ -101,17 +102,16 @@ def convert_command(source: Path, out: Path, to: str | None,
         raise LoadError("no such file", str(source))
     fmt = target_format(source, out, to)
     if out.is_dir():
-        out = out / (source.stem + {"xml": ".xml", "owl": ".owl", "scene": ".json"}[fmt])
+        out = out / (source.stem + SUFFIX[fmt])
     text, warnings = convert(source, fmt, ontologies)
     for warning in warnings:
-        click.echo(f"kitcomp: warning: {warning}", err=True)
+        say(f"kitcomp: warning: {warning}")
     written = write_texts(out.parent, {out.name: text})[0]
     if as_json:
         echo_json({"file": str(written), "format": fmt, "source": str(source),
                    "warnings": list(warnings)})
         return
-    label = {"xml": "kitcomp XML", "owl": "OWL/XML", "scene": "scene snapshot (JSON)"}[fmt]
-    done(f"{written}: {label}, from {source}")
+    done(f"{written}: {LABEL[fmt]}, from {source}")
 
 
 @click.command("example")

@@ -22,17 +22,25 @@ from typing import Any
 
 from kitcomp.errors import KitcompError, LoadError, ModelError
 from kitcomp.loaders import vocab as v
-from kitcomp.loaders.graph import RDF_TYPE, XSD, Graph, Lit, Term, is_blank, local_name, merge
+from kitcomp.loaders.graph import (
+    OWL,
+    RDF_TYPE,
+    RDFS,
+    XSD,
+    Graph,
+    Lit,
+    Term,
+    is_blank,
+    local_name,
+    merge,
+)
 from kitcomp.loaders.registry import read_graph, syntax_of
 from kitcomp.loaders.schema import Schema, read_schema
 from kitcomp.loaders.xsd import KITTING_NS, SOAP_NS, XSI, ElementDecl, SchemaModel, shipped_model
 from kitcomp.resources import default_ontologies
+from kitcomp.tools.formats import BY_SUFFIX, FORMATS
 
-FORMATS = ("xml", "owl", "scene")
-_SUFFIXES = {".xml": "xml", ".owl": "owl", ".owx": "owl", ".json": "scene"}
 _IGNORED = {RDF_TYPE, v.COMMENT, v.LABEL}
-_OWL = "http://www.w3.org/2002/07/owl#"
-_RDFS = "http://www.w3.org/2000/01/rdf-schema#"
 
 
 def source_format(path: Path) -> str:
@@ -51,7 +59,7 @@ def target_format(source: Path, out: Path, to: str | None) -> str:
     """The format to write: `to`, else the output's suffix, else the other one of OWL and XML."""
     if to is not None:
         return to
-    by_suffix = _SUFFIXES.get(out.suffix.lower())
+    by_suffix = BY_SUFFIX.get(out.suffix.lower())
     if by_suffix is not None:
         return by_suffix
     return "owl" if source_format(source) == "xml" else "xml"
@@ -59,6 +67,8 @@ def target_format(source: Path, out: Path, to: str | None) -> str:
 
 def convert(source: Path, to: str, ontologies: Sequence[Path] = ()) -> tuple[str, tuple[str, ...]]:
     """The text of `source` in format `to` (one of FORMATS), and any warnings about it."""
+    if to not in FORMATS:
+        raise KitcompError(f"cannot convert to {to!r}: the formats are {', '.join(FORMATS)}")
     kind = source_format(source)
     if to == "scene":
         from kitcomp.loaders.scene.xml import xml_scene_document
@@ -118,7 +128,7 @@ class _XmlWriter:
     def _classify(self) -> dict[str, _Individual]:
         found: dict[str, _Individual] = {}
         for iri in self.graph.iter_subjects():
-            if is_blank(iri) or _OWL + "Ontology" in self.graph.types(iri):
+            if is_blank(iri) or OWL + "Ontology" in self.graph.types(iri):
                 continue
             types = self.graph.types(iri)
             kitting = [t for t in types if t in self.schema.kitting]
@@ -206,7 +216,7 @@ class _XmlWriter:
         return '<?xml version="1.0" encoding="UTF-8"?>\n' + note + body + "\n"
 
     def _label(self, default: str) -> str:
-        for onto in self.graph.instances(_OWL + "Ontology"):
+        for onto in self.graph.instances(OWL + "Ontology"):
             for label in self.graph.objects(onto, v.LABEL):
                 if isinstance(label, Lit) and str(label.value).strip():
                     return str(label.value).strip()
@@ -310,7 +320,7 @@ def _owl_xml(graph: Graph) -> str:
     space = individuals[0][: len(individuals[0]) - len(local_name(individuals[0]))] \
         if individuals else "https://kitcomp.org/cell#"
     onto_iri = ontologies[0] if ontologies else space.rstrip("#/") + "/workstation"
-    prefixes = {"kit": v.KIT, "soap": v.SOAP, "cell": space, "rdfs": _RDFS, "xsd": XSD}
+    prefixes = {"kit": v.KIT, "soap": v.SOAP, "cell": space, "rdfs": RDFS, "xsd": XSD}
     root = etree.Element(f"{{{owl}}}Ontology", nsmap={None: owl})
     root.set("ontologyIRI", onto_iri)
     for name, iri in prefixes.items():

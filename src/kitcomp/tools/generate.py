@@ -15,9 +15,8 @@ from xml.sax.saxutils import quoteattr
 
 from kitcomp.errors import KitcompError
 from kitcomp.fileio import write_texts
+from kitcomp.loaders.vocab import KIT, SOAP
 
-KIT = "https://kitcomp.org/ontologies/kitting#"
-SOAP = "https://kitcomp.org/ontologies/soap#"
 XSD_DECIMAL = "http://www.w3.org/2001/XMLSchema#decimal"
 CELL_BASE = "https://kitcomp.org/cells/"
 
