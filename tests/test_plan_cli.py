@@ -62,3 +62,54 @@ def test_missing_java_exits_2(runner: CliRunner) -> None:
     assert result.exit_code == 2
     assert "Java" in result.stderr and "install" in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("option", [["--formulation", "faithful"], ["--strategy", "whole"],
+                                    ["--explain-init"], ["--trust", "geometry"]])
+def test_domain_and_problem_refuse_the_options_of_a_cell(runner: CliRunner, tmp_path: Path,
+                                                         option: list[str]) -> None:
+    assert runner.invoke(main, ["compile", str(EXAMPLE), "-o", str(tmp_path)]).exit_code == 0
+    result = runner.invoke(main, ["plan", "--domain", str(tmp_path / "domain.pddl"),
+                                  "--problem", str(tmp_path / "problem.pddl"), *option])
+    assert result.exit_code == 2
+    assert result.stderr == (f"kitcomp: {option[0]}: for a cell's ontology files, not for "
+                             "--domain and --problem\n")
+    assert result.stdout == ""
+
+
+def _planned(monkeypatch: pytest.MonkeyPatch, result: object) -> None:
+    """Planning gives `result` (the planner's outcome, without running it)."""
+    from kitcomp import planning
+
+    monkeypatch.setattr(planning, "plan", lambda *args, **kwargs: result)
+
+
+@pytest.mark.parametrize("status", ["timeout", "unsolvable", "error"])
+def test_an_unsolved_plan_leaves_the_earlier_output_alone(runner: CliRunner, tmp_path: Path,
+                                                          monkeypatch: pytest.MonkeyPatch,
+                                                          status: str) -> None:
+    from kitcomp.model.plan import PlanResult
+
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "plan.txt").write_text("1 (attach-eff robot_1 tray_gripper tray_gripper_holder)\n")
+    _planned(monkeypatch, PlanResult(status, planner="enhsp", message="no plan"))  # type: ignore[arg-type]
+    result = runner.invoke(main, ["plan", str(EXAMPLE), "-o", str(out)])
+    assert result.exit_code == {"timeout": 4, "unsolvable": 1, "error": 5}[status]
+    assert (out / "plan.txt").read_text().startswith("1 (attach-eff robot_1")
+    assert sorted(p.name for p in out.iterdir()) == ["plan.txt"]
+
+
+def test_a_per_kit_fallback_is_summed_up_in_one_line(runner: CliRunner,
+                                                     monkeypatch: pytest.MonkeyPatch) -> None:
+    from kitcomp.model.plan import PlanResult, PlanStep
+
+    _planned(monkeypatch, PlanResult(
+        "solved", (PlanStep("attach-eff", ("robot_1", "tray_gripper", "tray_gripper_holder")),),
+        planner="enhsp", validator="kitcomp", strategy="whole",
+        message="per-kit: the sub-problem of kit_2 (2 of 3) has no plan; whole: 1 step"))
+    result = runner.invoke(main, ["plan", str(EXAMPLE)])
+    assert result.exit_code == 0, result.stderr
+    (line,) = result.stderr.splitlines()
+    assert line.startswith("kitcomp: solved: 1 steps, validated by kitcomp; per-kit: the "
+                           "sub-problem of kit_2 (2 of 3) has no plan; whole: 1 step (enhsp")

@@ -6,7 +6,7 @@ import sys
 import time
 from dataclasses import replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import click
 
@@ -25,6 +25,9 @@ from kitcomp.cli.common import (
 )
 from kitcomp.cli.feedback import progress_shown, say
 from kitcomp.errors import KitcompError
+
+if TYPE_CHECKING:
+    from kitcomp.model.plan import PlanResult
 
 
 @click.command("plan")
@@ -56,8 +59,9 @@ from kitcomp.errors import KitcompError
 @click.option("--timeout", type=Seconds(), default=None,
               help="Seconds the planner may run.")
 @click.option("-o", "--out", "out", type=click.Path(path_type=Path),
-              help="Also write plan.txt, plan.json, domain.pddl and problem.pddl here (and the "
-                   "lifted-domain.pddl and lifted-problem.pddl planned on).")
+              help="When solved, also write plan.txt, plan.json, domain.pddl and problem.pddl "
+                   "here (and the lifted-domain.pddl and lifted-problem.pddl planned on); "
+                   "otherwise an earlier plan there is left alone.")
 @EXPLAIN_INIT_OPTION
 @TRUST_OPTION
 @JSON_OPTION
@@ -71,7 +75,7 @@ def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
     """Compile and plan: print a validated plan of high-level actions (seed Figure 3).
 
     Exit status: 0 solved (the plan was validated), 1 proven unsolvable, 2 bad input,
-    4 time-out, 5 planner error.
+    4 time-out, 5 planner error. -o OUT is written only when the plan is solved.
 
     \b
       kitcomp plan examples/a2b2c1
@@ -85,6 +89,7 @@ def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
     if domain_file is not None and problem_file is not None:
         if paths or init or goal:
             raise KitcompError("give either ontology files / a cell, or --domain and --problem")
+        _refuse_cell_options(click.get_current_context())
         with progress_shown() as progress:
             progress("planning", None, None)
             result = planning.plan_pddl(domain_file, problem_file, planner, configuration,
@@ -110,7 +115,7 @@ def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
         times = dict(result.times)
         times["compile"] = times.get("compile", 0.0) + compile_seconds
         result = replace(result, times=times)
-    if out is not None:
+    if out is not None and result.solved:
         _write_plan(out, result, model, formulation)
     if as_json:
         echo_json(result.to_json())
@@ -120,7 +125,22 @@ def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
     sys.exit(PLAN_EXIT[result.status])
 
 
-def _plan_summary(result: Any) -> str:
+#: Options that shape compiling or planning a cell: --domain and --problem have no use for them.
+CELL_ONLY = ("formulation", "strategy", "explain_init", "trust")
+
+
+def _refuse_cell_options(ctx: click.Context) -> None:
+    """KitcompError when an option only a cell uses was given with --domain and --problem."""
+    from click.core import ParameterSource
+
+    given = [p.opts[0] for p in ctx.command.params if p.name in CELL_ONLY
+             and ctx.get_parameter_source(p.name) is ParameterSource.COMMANDLINE]
+    if given:
+        raise KitcompError(f"{', '.join(given)}: for a cell's ontology files, not for "
+                           "--domain and --problem")
+
+
+def _plan_summary(result: PlanResult) -> str:
     t = result.times
     timing = ", ".join(f"{k} {t[k]:.2f} s" for k in ("compile", "plan", "validate") if t.get(k))
     config = f" {result.configuration}" if result.configuration else ""
@@ -129,10 +149,9 @@ def _plan_summary(result: Any) -> str:
         head = f"solved: {len(result.steps)} steps{way}, validated by {result.validator}"
     else:
         head = result.status + (f": {result.message}" if result.message else "")
-    line = f"kitcomp: {head} ({result.planner}{config}; {timing})"
     if result.status == "solved" and result.message.startswith("per-kit: "):
-        line += f"\nkitcomp: {result.message}"  # per-kit failed; the whole problem was planned
-    return line
+        head += f"; {result.message}"  # per-kit failed; the whole problem was planned
+    return f"kitcomp: {head} ({result.planner}{config}; {timing})"
 
 
 def _write_plan(out: Path, result: Any, model: Any, formulation: str) -> None:
