@@ -66,6 +66,15 @@ def test_keep_unseen_keeps_their_facts(tmp_path: Path) -> None:
     assert "(part-location-partstray part_a_1 part_a_tray)" in problem
 
 
+def test_keep_unseen_without_a_scene_is_refused(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    result = invoke(["compile", EXAMPLE, "--keep-unseen", "-o", out])
+    assert result.exit_code == 2
+    assert result.stderr == ("kitcomp: --keep-unseen goes with --init-from-scene: it keeps the "
+                             "init file's facts about objects the snapshot does not show\n")
+    nothing_in(out)
+
+
 def test_a_complete_snapshot_warns_of_nothing(tmp_path: Path) -> None:
     result = invoke(["compile", EXAMPLE, "--init-from-scene", SCENE, "-o", tmp_path / "out"])
     assert result.exit_code == 0 and result.stderr == ""

@@ -22,7 +22,7 @@ from kitcomp.cli.common import (
     split_paths,
 )
 from kitcomp.cli.feedback import done
-from kitcomp.errors import warn
+from kitcomp.errors import KitcompError, warn
 
 
 @click.command("compile")
@@ -59,6 +59,9 @@ def compile_command(paths: tuple[Path, ...], init: Path | None, goal: Path | Non
     from kitcomp.api import write_pddl
     from kitcomp.perception.observe import load_cell
 
+    if keep_unseen and scene is None:
+        raise KitcompError("--keep-unseen goes with --init-from-scene: it keeps the init file's "
+                           "facts about objects the snapshot does not show")
     started = time.perf_counter()
     cell, ontologies = split_paths(paths)
     model, knowledge, origins = load_cell(cell, ontologies, init, goal, trust)
