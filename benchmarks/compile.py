@@ -16,6 +16,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from benchmarks.proc import label, showing
 from kitcomp.tools.generate import spec_for, write_cell
 
 RESULTS = Path(__file__).resolve().parent / "results"
@@ -27,9 +28,10 @@ RUNS = 5
 def _median_seconds(command: list[str], runs: int = RUNS) -> float:
     times = []
     for _ in range(runs):
-        start = time.perf_counter()
-        subprocess.run(command, check=True, capture_output=True)
-        times.append(time.perf_counter() - start)
+        with showing(label(command)):
+            start = time.perf_counter()
+            subprocess.run(command, check=True, capture_output=True)
+            times.append(time.perf_counter() - start)
     return statistics.median(times)
 
 

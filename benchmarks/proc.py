@@ -1,11 +1,18 @@
-"""Timing a command as a new process: wall time, peak memory of its whole process tree, output."""
+"""Timing a command as a new process: wall time, peak memory of its whole process tree, output.
+
+While a command is measured, a terminal's stderr shows what runs and for how long (rich's status
+spinner), then one line with the time it took; redirected (`make bench > log`), nothing is added.
+"""
 
 from __future__ import annotations
 
 import statistics
 import subprocess
+import sys
 import threading
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -52,8 +59,34 @@ def _tree_rss_kb(root: int) -> int:
     return total
 
 
+def label(cmd: list[str]) -> str:
+    """A short name for a measured command: the program's name and its first words."""
+    words = [Path(cmd[0]).name, *(Path(w).name if "/" in w else w for w in cmd[1:6])]
+    return " ".join(words) + (" ..." if len(cmd) > 6 else "")
+
+
+@contextmanager
+def showing(what: str) -> Iterator[None]:
+    """On a terminal: a spinner with `what` and the time so far, then `what: N.NN s`."""
+    if not sys.stderr.isatty():
+        yield
+        return
+    from rich.console import Console
+
+    console = Console(stderr=True)
+    started = time.perf_counter()
+    with console.status(f"measuring {what}"):
+        yield
+    console.print(f"[dim]{what}: {time.perf_counter() - started:.2f} s[/dim]", highlight=False)
+
+
 def run(cmd: list[str], timeout: float = 900.0) -> Run:
     """Run `cmd`: its wall time, the peak resident memory of its process tree (sampled, MB)."""
+    with showing(label(cmd)):
+        return _run(cmd, timeout)
+
+
+def _run(cmd: list[str], timeout: float) -> Run:
     started = time.perf_counter()
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
     peak = [0]
