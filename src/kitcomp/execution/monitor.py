@@ -291,10 +291,4 @@ def step_problem(domain: Domain, types: dict[str, str], action_name: str,
         return f"no action {action_name!r} in the domain"
     if len(args) != len(action.parameters):
         return f"{action_name} takes {len(action.parameters)} arguments, not {len(args)}"
-    for position, (arg, param) in enumerate(zip(args, action.parameters, strict=True), start=1):
-        if arg not in types:
-            return f"argument {position}, {arg}, is not an object of the cell"
-        if not domain.is_subtype(types[arg], param.type):
-            return (f"argument {position}, {arg}, is a {types[arg]}, not a {param.type} "
-                    f"(?{param.name})")
-    return ""
+    return domain.argument_problem(action, args, types)

@@ -112,7 +112,7 @@ class _Reader:
         except LoadError as e:
             raise LoadError(f"{where}: {e.what}", path) from None
         except Exception as e:  # unified-planning: no step, wrong arity or argument types
-            raise LoadError(f"{where}: {self._why(e, line)}", path) from None
+            raise LoadError(f"{where}: {self._why(e, body, line)}", path) from None
         actions = getattr(plan, "actions", None)
         if actions is None:  # a timed plan: (start, action instance, duration)
             actions = [ai for _, ai, _ in plan.timed_actions]
@@ -121,33 +121,22 @@ class _Reader:
                         tuple(self.names.objects.original(p.object().name)
                               for p in instance.actual_parameters))
 
-    def _why(self, error: Exception, line: str) -> str:
+    def _why(self, error: Exception, body: str, line: str) -> str:
         shown = repr(line.strip()[:80])
-        if self.action is None:
+        words = _step_words(body)
+        if self.action is None or not words:
             return f"expected '(action arg ...)', got {shown}"
-        if isinstance(error, AssertionError):  # unified-planning checks the arity so
-            action = self.domain.action(self.names.actions.original(self.action.name))
+        action = self.domain.action(self.names.actions.original(self.action.name))
+        if len(words) - 1 != len(action.parameters):
             params = " ".join(f"?{p.name}" for p in action.parameters)
             return (f"{action.name} takes {len(action.parameters)} arguments ({params}), "
-                    f"not {len(line.split('(', 1)[-1].split()) - 1}: {shown}")
-        return f"{self._type_problem(line) or error}: {shown}"
+                    f"not {len(words) - 1}: {shown}")
+        types = {w: t for w in words[1:] if (t := self.types.get(w.lower())) is not None}
+        return f"{self.domain.argument_problem(action, words[1:], types) or error}: {shown}"
 
-    def _type_problem(self, line: str) -> str:
-        """`argument 1 of attach-eff, tray_gripper_holder, is of type EndEffectorHolder, not
-        Robot (?robot)`
-        for a step whose argument is of the wrong type ('' when none is)."""
-        words = line.split(";", 1)[0].replace("(", " ").replace(")", " ").split()
-        words = words[1:] if words and words[0].rstrip(".:").isdigit() else words
-        if not words:
-            return ""
-        action = next((a for a in self.domain.actions if a.name.lower() == words[0].lower()),
-                      None)
-        if action is None or len(words) - 1 != len(action.parameters):
-            return ""
-        for position, (arg, param) in enumerate(zip(words[1:], action.parameters, strict=True),
-                                                start=1):
-            found = self.types.get(arg.lower())
-            if found is not None and not self.domain.is_subtype(found, param.type):
-                return (f"argument {position} of {action.name}, {arg}, is of type {found}, not "
-                        f"{param.type} (?{param.name})")
-        return ""
+
+def _step_words(body: str) -> list[str]:
+    """The words inside a step's parentheses: `(take-part robot_1 part_a_1 ...)` (a timed
+    step's `[duration]` after them left out)."""
+    inside = body.split("(", 1)[-1].split(")", 1)[0] if "(" in body else ""
+    return inside.split()
