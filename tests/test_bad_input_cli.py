@@ -103,6 +103,29 @@ def test_pddl_errors_name_the_file_and_line(tmp_path: Path) -> None:
             "line 1", ("nested more than 256 levels deep",))
 
 
+def test_unified_planning_names_the_file_at_fault(tmp_path: Path) -> None:
+    """With unified-planning alone reading the files, a problem it refuses is the problem's
+    fault, said in one line."""
+    good = tmp_path / "good"
+    assert invoke(["compile", EXAMPLE, "-o", good]).exit_code == 0
+    bad = tmp_path / "typo.pddl"
+    bad.write_text((good / "problem.pddl").read_text(encoding="utf-8")
+                   .replace("robot_1 - Robot", "robot_1 - Robott"), encoding="utf-8")
+    result = invoke(["plan", "--domain", good / "domain.pddl", "--problem", bad,
+                     "--validator", "unified-planning", "-o", tmp_path / "out"])
+    refused(result, bad, None, ("not a valid PDDL problem", "'robott' is not declared"))
+    nothing_in(tmp_path / "out")
+
+
+def test_a_time_out_on_pddl_files_names_the_time_asked_for(tmp_path: Path) -> None:
+    good = tmp_path / "good"
+    assert invoke(["compile", EXAMPLE, "-o", good]).exit_code == 0
+    result = invoke(["plan", "--domain", good / "domain.pddl", "--problem",
+                     good / "problem.pddl", "--timeout", "0.3"])
+    assert result.exit_code == 4
+    assert "no plan within 0.3 s" in result.stderr
+
+
 def test_a_killed_planner_is_an_error_that_says_so(tmp_path: Path,
                                                    monkeypatch: pytest.MonkeyPatch) -> None:
     """A JVM killed by a signal: exit 5 naming the signal; never "unsolvable"."""

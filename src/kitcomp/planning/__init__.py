@@ -32,7 +32,6 @@ from kitcomp.pddl.emit import domain_text, problem_text
 from kitcomp.pddl.names import Names
 from kitcomp.pddl.plans import RawStep
 from kitcomp.planning import engine, enhsp, refusals
-from kitcomp.planning import pddl_files as pddl_read
 from kitcomp.planning import validate as own_validator
 from kitcomp.planning.decompose import Split, plan_per_kit, split_goal
 from kitcomp.planning.enhsp import (
@@ -42,7 +41,7 @@ from kitcomp.planning.enhsp import (
     EngineConfig,
     check_java,
 )
-from kitcomp.planning.files import read_first
+from kitcomp.planning.files import PddlFiles, read_first, texts_for_up, unsolvable_reason
 from kitcomp.planning.lifted import Abstraction, BindError, abstraction, bind
 from kitcomp.progress import Progress, silent
 
@@ -378,37 +377,31 @@ def plan_pddl(
     """
     _check_planner(planner)
     validator = _check_validator(validator)
-    paths = (Path(domain_path), Path(problem_path))
-    for path in paths:
-        if not path.is_file():
-            raise PlanningError("no such PDDL file", str(path))
     run = _Run(planner, configuration, timeout, ENHSP_DEFAULT, validator)
     started = time.perf_counter()
-    read_first(paths, validator != "unified-planning")
+    files = read_first(Path(domain_path), Path(problem_path), validator != "unified-planning")
     problem = None
     if run.config is None or validator != "kitcomp":
-        problem = engine.read_pddl_texts(*pddl_read.texts_for_up(*paths), str(paths[0]))
+        problem = engine.read_pddl_texts(*texts_for_up(files),
+                                         (str(files.domain), str(files.problem)))
         validator = refusals.validator_for_problem(problem, validator)
     times = {"parse": time.perf_counter() - started}
     if run.config is not None:
-        verdict, label = enhsp.solve(paths[0].resolve(), paths[1].resolve(), run.config,
-                                     run.left())
-        status, raw, message, seconds = (verdict.status, verdict.plan or (), verdict.message,
-                                         verdict.seconds)
+        verdict, label = enhsp.solve(files.domain.resolve(), files.problem.resolve(),
+                                     run.config, run.left())
     else:
-        outcome = engine.solve(problem, planner, run.params, run.left())
-        status, raw, message, seconds = (outcome.status, outcome.plan or (), outcome.message,
-                                         outcome.seconds)
-        label = run.label()
-    times["plan"] = seconds
-    if status == "unsolvable":
-        message = "; ".join(filter(None, (message, pddl_read.unsolvable_reason(*paths))))
-    if status != "solved":
-        return PlanResult(status, (), planner, label, times, message, validator=validator)
+        verdict, label = engine.solve(problem, planner, run.params, run.left()), run.label()
+    times["plan"] = verdict.seconds
+    message = run.said(verdict.message)
+    if verdict.status == "unsolvable":
+        message = "; ".join(filter(None, (message, unsolvable_reason(files))))
+    if verdict.status != "solved":
+        return PlanResult(verdict.status, (), planner, label, times, message,
+                          validator=validator)
+    raw = verdict.plan or ()
     started = time.perf_counter()
-    ours = _check_files(paths, raw) if validator != "unified-planning" else None
-    theirs = engine.validation_message(problem, raw) if problem is not None else None
-    why = _verdict(validator, ours, theirs)
+    why = _verdict(validator, _check_files(files, raw, validator),
+                   engine.validation_message(problem, raw) if validator != "kitcomp" else None)
     times["validate"] = time.perf_counter() - started
     if why is not None:
         return PlanResult("error", (), planner, label, times,
@@ -418,15 +411,11 @@ def plan_pddl(
                       validator=validator)
 
 
-def _check_files(paths: tuple[Path, Path], raw: Sequence[RawStep]) -> str | None:
-    texts = []
-    for path in paths:
-        try:
-            texts.append(path.read_text(encoding="utf-8"))
-        except (OSError, UnicodeDecodeError) as e:
-            raise PlanningError(f"cannot read PDDL file: {e}", str(path)) from e
-    return own_validator.check_pddl(texts[0], texts[1], raw, domain_where=str(paths[0]),
-                                    problem_where=str(paths[1]))
+def _check_files(files: PddlFiles, raw: Sequence[RawStep], validator: Validator) -> str | None:
+    """kitcomp's verdict on the plan, None when it is valid or kitcomp's validator is not used."""
+    if validator == "unified-planning" or files.model is None:
+        return None
+    return own_validator.check(files.model, raw)
 
 
 def _check_validator(validator: str | None) -> Validator:

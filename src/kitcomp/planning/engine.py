@@ -13,9 +13,7 @@ import re
 import time
 from collections import OrderedDict
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
 from fractions import Fraction
-from pathlib import Path
 from typing import Any
 
 from kitcomp.errors import PlanningError
@@ -31,19 +29,9 @@ from kitcomp.model import (
     Numeric,
     NumericEffect,
 )
-from kitcomp.model.plan import Status
 from kitcomp.pddl.names import Names
 from kitcomp.pddl.plans import RawStep
-
-
-@dataclass(frozen=True)
-class Outcome:
-    """One run of a unified-planning engine: status, plan (PDDL names), message, seconds."""
-
-    status: Status
-    plan: tuple[RawStep, ...] | None
-    message: str
-    seconds: float
+from kitcomp.planning.enhsp import Verdict
 
 
 def environment() -> Any:
@@ -187,25 +175,11 @@ def build_problem(compiled: Compiled, names: Names | None = None) -> Any:
     return up
 
 
-def read_pddl(domain: Path, problem: Path) -> Any:
-    """unified-planning's reading of PDDL files (for PDDL given by the user); an error names
-    the file at fault, and the line and column where the parser says."""
-    from unified_planning.io import PDDLReader
-
-    reader = PDDLReader(environment=environment())
-    try:
-        reader.parse_problem(str(domain))
-    except Exception as e:  # unified-planning raises many kinds on bad PDDL
-        raise PlanningError(_pddl_message(e, "domain"), str(domain)) from None
-    try:
-        return PDDLReader(environment=environment()).parse_problem(str(domain), str(problem))
-    except Exception as e:
-        raise PlanningError(_pddl_message(e, "problem"), str(problem)) from None
-
-
 def _pddl_message(error: Exception, what: str) -> str:
     """`line L, column C: not a valid PDDL domain: reason` from a parser's error."""
     text = " ".join(str(error).split())
+    if isinstance(error, KeyError):  # unified-planning's lookup of a name nothing declares
+        text = f"{error.args[0]!r} is not declared" if error.args else "a name is not declared"
     place = re.search(r"\(line:\s*(\d+), col:\s*(\d+)\)", text)
     reason = re.sub(r"\s*\(at char \d+\),?\s*\(line:\s*\d+, col:\s*\d+\)", "", text)
     reason = reason or type(error).__name__
@@ -213,15 +187,20 @@ def _pddl_message(error: Exception, what: str) -> str:
     return f"{where}not a valid PDDL {what}: {reason[:1].lower()}{reason[1:300]}"
 
 
-def read_pddl_texts(domain: str, problem: str, where: str) -> Any:
-    """unified-planning's reading of PDDL texts (files given by the user, `where`)."""
+def read_pddl_texts(domain: str, problem: str, where: tuple[str, str]) -> Any:
+    """unified-planning's reading of PDDL texts (the files `where`: domain, problem); an error
+    names the file at fault, and the line and column where the parser says."""
     from unified_planning.io import PDDLReader
 
     try:
         return PDDLReader(environment=environment()).parse_problem_string(domain, problem)
     except Exception as e:  # unified-planning raises many kinds on bad PDDL
-        raise PlanningError(f"unified-planning cannot read the PDDL: {type(e).__name__}: {e}",
-                            where) from e
+        error = e
+    try:  # which file is at fault: the domain alone, read again
+        PDDLReader(environment=environment()).parse_problem_string(domain)
+    except Exception as e:
+        raise PlanningError(_pddl_message(e, "domain"), where[0]) from None
+    raise PlanningError(_pddl_message(error, "problem"), where[1]) from None
 
 
 def undefined_numeric(problem: Any) -> list[str]:
@@ -310,7 +289,7 @@ def parameters(planner: str, configuration: str | None) -> dict[str, str]:
 
 
 def solve(problem: Any, planner: str, params: dict[str, str],
-          timeout: float | None) -> Outcome:
+          timeout: float | None) -> Verdict:
     """Run a unified-planning oneshot engine on a problem."""
     from unified_planning.engines.results import PlanGenerationResultStatus as S
     from unified_planning.exceptions import UPException
@@ -321,18 +300,18 @@ def solve(problem: Any, planner: str, params: dict[str, str],
                                                                  params=params) as engine:
             result = engine.solve(problem, timeout=timeout)
     except UPException as e:
-        return Outcome("error", None, f"{planner}: {e}", time.perf_counter() - started)
+        return Verdict("error", None, f"{planner}: {e}", time.perf_counter() - started)
     seconds = time.perf_counter() - started
     if result.status == S.TIMEOUT:
-        return Outcome("timeout", None, f"no plan within {timeout:g} s" if timeout else
+        return Verdict("timeout", None, f"no plan within {timeout:g} s" if timeout else
                        "timed out", seconds)
     if result.plan is not None and result.status in (S.SOLVED_SATISFICING, S.SOLVED_OPTIMALLY):
         steps = tuple((ai.action.name, tuple(str(p) for p in ai.actual_parameters))
                       for ai in result.plan.actions)
-        return Outcome("solved", steps, "", seconds)
+        return Verdict("solved", steps, "", seconds)
     if result.status == S.UNSOLVABLE_PROVEN:
-        return Outcome("unsolvable", None, f"{planner}: unsolvable", seconds)
+        return Verdict("unsolvable", None, f"{planner}: unsolvable", seconds)
     if result.status == S.UNSOLVABLE_INCOMPLETELY:
-        return Outcome("error", None, f"{planner}: no plan found by an incomplete search",
+        return Verdict("error", None, f"{planner}: no plan found by an incomplete search",
                        seconds)
-    return Outcome("error", None, f"{planner}: {result.status.name}", seconds)
+    return Verdict("error", None, f"{planner}: {result.status.name}", seconds)
