@@ -11,6 +11,8 @@ import pytest
 from click.testing import CliRunner
 
 from kitcomp.cli import main
+from kitcomp.model import Compiled
+from kitcomp.model.plan import PlanResult
 
 from .conftest import EXAMPLE
 
@@ -116,3 +118,29 @@ def test_a_planner_time_out_before_the_run_exits_4(runner: CliRunner, tmp_path: 
     if as_json:
         assert json.loads(result.stdout)["error"]["kind"] == "planning"
     assert not out.exists()
+
+
+def test_a_run_that_reaches_the_step_limit_stops_and_resumes(tmp_path: Path) -> None:
+    """The step limit is a stop (resumable), not the end of the plan: the goal is not judged."""
+    from kitcomp.execution.monitor import Snapshots, resume_run, start_run
+    from kitcomp.execution.store import Store
+    from kitcomp.loaders import load_cell_and_knowledge
+    from kitcomp.loaders.scene import read_scene
+    from kitcomp.planning.plans import read_cell_plan
+
+    model, knowledge = load_cell_and_knowledge(EXAMPLE, [], None, None)
+    files = sorted(RUN.glob("0*.json"))
+    snapshots = Snapshots(files, lambda f: read_scene(f, knowledge.class_names()), knowledge,
+                          False)
+    steps = read_cell_plan(RUN / "plan.txt", model)
+
+    def no_planner(_: Compiled) -> PlanResult:
+        raise AssertionError("the first steps need no re-planning")
+
+    store = Store.create(tmp_path / "world.sqlite")
+    report = start_run(model, knowledge, no_planner, snapshots, store, steps, max_steps=2)
+    assert (report.status, len(report.steps)) == ("failed", 2)
+    assert "stopped after 2 steps" in report.message
+    again = resume_run(model, knowledge, no_planner, snapshots,
+                       Store.open(tmp_path / "world.sqlite"), None, max_steps=2)
+    assert [r.step for r in again.steps] == list(steps[:4])

@@ -44,6 +44,9 @@ def _phase(scene: Scene, checks: list[Check]) -> PhaseRecord:
     return PhaseRecord(on, scene.source, _failed(checks))
 
 
+#: The most steps one run carries out (remedies and re-planned steps included): recoveries that
+#: do not converge stop there, and `--resume` goes on from the step reached.
+MAX_STEPS = 10_000
 #: The `source` of a scene the digital twin predicted (no snapshot was there).
 TWIN_SOURCE = "(digital twin)"
 
@@ -52,7 +55,7 @@ class Monitor:
     """Runs a plan against snapshots; see the module docstring."""
 
     def __init__(self, model: Compiled, knowledge: Knowledge, planner: Planner,
-                 scenes: SceneSource, store: Store, max_steps: int = 10_000,
+                 scenes: SceneSource, store: Store, max_steps: int = MAX_STEPS,
                  progress: Progress = silent) -> None:
         self.model, self.knowledge, self.planner = model, knowledge, planner
         self.progress = progress
@@ -101,7 +104,8 @@ class Monitor:
         steps = list(plan)
         if not self.report.plans:
             self.report.plans.append([s.to_json() for s in steps])
-        while index < len(steps) and len(self.report.steps) < self.max_steps:
+        limit = len(self.report.steps) + self.max_steps  # steps of a resumed run's past excluded
+        while index < len(steps) and len(self.report.steps) < limit:
             step = steps[index]
             self.progress("monitoring steps", len(self.report.steps), len(self.report.steps)
                           + len(steps) - index)
@@ -142,6 +146,11 @@ class Monitor:
                 return self._stop([], state, scene_index)
             steps, index = new, 0
             self._checkpoint(steps, index, state, scene_index, record)
+        if index < len(steps):  # the step limit, not the plan's end: a resumed run goes on
+            self.report.stop("failed", f"stopped after {self.max_steps} steps, the most one run "
+                             "carries out (recoveries that do not converge?); --resume goes on")
+            self._checkpoint(steps, index, state, scene_index, None)
+            return self.report
         return self._finish(scene, state)
 
     def _recover(self, record: StepRecord, step: PlanStep, checks: list[Check], phase: str,
@@ -231,15 +240,16 @@ class Snapshots:
 
 
 def start_run(model: Compiled, knowledge: Knowledge, planner: Planner, snapshots: Snapshots,
-              store: Store, steps: Sequence[PlanStep], progress: Progress = silent) -> Report:
+              store: Store, steps: Sequence[PlanStep], progress: Progress = silent, *,
+              max_steps: int = MAX_STEPS) -> Report:
     """A new run of `steps` (checked against the cell before) from the first snapshot."""
-    monitor = Monitor(model, knowledge, planner, snapshots, store, progress=progress)
+    monitor = Monitor(model, knowledge, planner, snapshots, store, max_steps, progress)
     return monitor.run(steps, snapshots.first(), initial_state(model))
 
 
 def resume_run(model: Compiled, knowledge: Knowledge, planner: Planner, snapshots: Snapshots,
                store: Store, given: Sequence[PlanStep] | None, given_source: str = "",
-               progress: Progress = silent) -> Report:
+               progress: Progress = silent, *, max_steps: int = MAX_STEPS) -> Report:
     """Go on with the run kept in `store`. `given`: the plan the user named again, which must
     be the stored run's first plan (read from `given_source`)."""
     saved = store.last()
@@ -253,7 +263,7 @@ def resume_run(model: Compiled, knowledge: Knowledge, planner: Planner, snapshot
             min(len(given), len(saved.plans[0])) + 1)
         raise KitcompError(f"not the plan of the stored run (they differ at step {differ}); "
                            "give --restart to start over with this plan", given_source)
-    monitor = Monitor(model, knowledge, planner, snapshots, store, progress=progress)
+    monitor = Monitor(model, knowledge, planner, snapshots, store, max_steps, progress)
     monitor.report.plans = saved.plans
     monitor.report.status, monitor.report.message = "waiting", ""
     monitor.report.steps = store.records()
