@@ -192,7 +192,7 @@ class Monitor:
                 value = seen if seen is not None else (g.atom in state.atoms)
                 holds = value == g.positive
                 how = "in the last snapshot" if seen is not None else "in the world model"
-                text = f"({' '.join((g.atom.predicate, *g.atom.args))}) {how}"
+                text = f"{g.atom.text()} {how}"
             ok &= holds
             self.report.goal.append({"condition": text, "holds": holds})
         self.report.status = "goal-reached" if ok else "goal-not-reached"
@@ -204,7 +204,7 @@ class Monitor:
 
 def _side(side: Numeric) -> str:
     if isinstance(side, FunctionTerm):
-        return f"({' '.join((side.function, *side.args))})"
+        return side.text()
     return f"{side:g}"
 
 

@@ -39,8 +39,7 @@ def _finite(kind: str, field: str, value: float) -> None:
 
 
 def _positive(kind: str, field: str, value: float) -> None:
-    if not math.isfinite(value):
-        raise GeometryError(field, f"{kind} {field} {value} is not a finite number")
+    _finite(kind, field, value)
     if value <= 0.0:
         raise GeometryError(field, f"{kind} {field} must be positive, got {value:g}")
 

@@ -47,6 +47,10 @@ class Atom:
     predicate: str
     args: tuple[str, ...] = ()
 
+    def text(self) -> str:
+        """`(part-location-partstray part_a_1 parts_tray_a)`, as messages show it."""
+        return f"({' '.join((self.predicate, *self.args))})"
+
 
 @dataclass(frozen=True, order=True)
 class Literal:
@@ -62,6 +66,10 @@ class FunctionTerm:
 
     function: str
     args: tuple[str, ...]
+
+    def text(self) -> str:
+        """`(quantity-of-parts-in-partstray parts_tray_a)`, as messages show it."""
+        return f"({' '.join((self.function, *self.args))})"
 
 
 #: A side of a comparison: a function term or a constant.

@@ -58,8 +58,6 @@ class Rules:
         for rule in self.rules:
             try:
                 getattr(self, f"_{rule.kind}")(rule, out)
-            except ModelError:
-                raise
             except (KeyError, ValueError) as e:
                 raise ModelError(f"{e}: {rule.text}", f"{self.where}: line {rule.line}") from None
         return out
@@ -73,7 +71,7 @@ class Rules:
                 self.facts["init"].add(atom)
                 self._rows.pop(("init", rule.head), None)
                 out.facts.add(atom)
-                out.origins.append(Origin(_atom_text(atom), self._said(rule, b)))
+                out.origins.append(Origin(atom.text(), self._said(rule, b)))
 
     def _count(self, rule: Rule, out: Derived) -> None:
         params = self._function(rule).params
@@ -82,7 +80,7 @@ class Rules:
             seen = {s[rule.value] for s in self.solve(rule.body, b)}
             term = FunctionTerm(rule.head, head)
             out.values[term] = float(len(seen))
-            out.origins.append(Origin(f"(= {_term_text(term)} {len(seen)})",
+            out.origins.append(Origin(f"(= {term.text()} {len(seen)})",
                                       f"{self._at(rule)}: counted {len(seen)}: {rule.text}"))
 
     def _value(self, rule: Rule, out: Derived) -> None:
@@ -100,7 +98,7 @@ class Rules:
                                  f"{self.where}: line {rule.line}") from None
             term = FunctionTerm(rule.head, args)
             out.values[term] = number
-            out.origins.append(Origin(f"(= {_term_text(term)} {number:g})", self._said(rule, b)))
+            out.origins.append(Origin(f"(= {term.text()} {number:g})", self._said(rule, b)))
 
     def _goal(self, rule: Rule, out: Derived) -> None:
         for b in self.solve(rule.body, {}):
@@ -113,13 +111,13 @@ class Rules:
                 item: Literal | Comparison = Comparison(
                     rule.comparator, FunctionTerm(rule.head, left),
                     FunctionTerm(rule.right, right))
-                text = (f"({rule.comparator} {_term_text(FunctionTerm(rule.head, left))} "
-                        f"{_term_text(FunctionTerm(rule.right, right))})")
+                text = (f"({rule.comparator} {FunctionTerm(rule.head, left).text()} "
+                        f"{FunctionTerm(rule.right, right).text()})")
             else:
                 if not self._typed(left, self.domain.predicate(rule.head).params):
                     continue
                 item = Literal(Atom(rule.head, left))
-                text = _atom_text(item.atom)
+                text = item.atom.text()
             if item not in out.goal:
                 out.goal.add(item)
                 out.origins.append(Origin(f"goal {text}", self._said(rule, b)))
@@ -144,7 +142,7 @@ class Rules:
             return known
         inst = self.instances[atom.source]
         if self.domain.find_predicate(atom.name) is not None:
-            rows = [a.args for a in self.facts[atom.source] if a.predicate == atom.name]
+            rows = sorted(a.args for a in self.facts[atom.source] if a.predicate == atom.name)
         elif atom.name in self.tree and len(atom.args) == 1:
             rows = [(i,) for i, c in inst.classes if self.tree.is_a(c, atom.name)]
         elif len(atom.args) == 2:
@@ -155,7 +153,7 @@ class Rules:
         self._rows[key] = rows
         return rows
 
-    # ------------------------------------------------------------------ helpers
+    # ------------------------------------------------------------------ lookups
     def _predicate(self, rule: Rule) -> PredicateDef:
         found = self.domain.find_predicate(rule.head)
         if found is None:
@@ -201,11 +199,3 @@ def _unify(args: tuple[str, ...], row: tuple[str, ...], binding: Binding) -> Bin
         elif arg != value:
             return None
     return out
-
-
-def _atom_text(atom: Atom) -> str:
-    return f"({' '.join((atom.predicate, *atom.args))})"
-
-
-def _term_text(term: FunctionTerm) -> str:
-    return f"({' '.join((term.function, *term.args))})"

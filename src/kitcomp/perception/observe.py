@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from kitcomp.errors import ModelError
+from kitcomp.loaders import DEFAULT_PROBLEM  # the problem's name when its files give none
 from kitcomp.model.derivation import GeometryCell, Instances, Origin
 from kitcomp.model.kitting import KittingObject
 from kitcomp.model.knowledge import Knowledge
@@ -20,9 +21,6 @@ from kitcomp.perception.derive import Rules
 
 if TYPE_CHECKING:  # the truth tables need numpy: loading a cell whose files state their facts
     from kitcomp.perception.evaluate import Evaluator  # (every cell but NIST's) does not
-
-#: The problem's name when its files do not name it.
-DEFAULT_PROBLEM = "kitting-problem"
 
 Counts = dict[str, int]
 
@@ -133,13 +131,13 @@ def problem_from_geometry(knowledge: Knowledge, cell: GeometryCell,
         ev.warn_disagreements()
         spatial[side] = observed_over(types, ev)
     for atom in sorted(spatial["init"]):
-        origins.append(Origin(_text(atom), f"geometry of {cell.init.source}: its spatial "
+        origins.append(Origin(atom.text(), f"geometry of {cell.init.source}: its spatial "
                                              "definition holds"))
     derived = Rules(cell.rules, cell.rules_source, domain, knowledge.tree, types, spatial,
                     {"init": cell.init_facts, "goal": cell.goal_facts}).run()
     new = sorted(spatial["goal"] - spatial["init"])
     origins += derived.origins
-    origins += [Origin(f"goal {_text(a)}", f"geometry of {cell.goal.source}: holds there, not in "
+    origins += [Origin(f"goal {a.text()}", f"geometry of {cell.goal.source}: holds there, not in "
                                              "the init") for a in new]
     goal = {Literal(a) for a in new} | derived.goal
     if not goal:
@@ -171,7 +169,3 @@ def _objects(knowledge: Knowledge, files: Iterable[Instances]) -> tuple[KittingO
             pddl_type = next(a for a in chain if a in domain_types)
             found[name] = KittingObject(name, pddl_type, iris.get(name, name))
     return tuple(found[n] for n in sorted(found))
-
-
-def _text(atom: Atom) -> str:
-    return f"({' '.join((atom.predicate, *atom.args))})"
