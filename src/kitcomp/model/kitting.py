@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 
@@ -32,3 +33,8 @@ class KittingObject:
     def __post_init__(self) -> None:
         if not self.name or not self.type:
             raise ValueError("an object needs a name and a class")
+
+
+def natural_key(name: str) -> tuple[tuple[int, int | str], ...]:
+    """Sort key for object names that puts kit_2 before kit_10."""
+    return tuple((1, int(t)) if t.isdigit() else (0, t) for t in re.split(r"(\d+)", name) if t)

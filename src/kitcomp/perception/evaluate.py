@@ -176,10 +176,6 @@ class Evaluator:
         out[i[keep], j[keep]] = True
         return out
 
-    def relation_table(self, name: str) -> Table:
-        """The N-by-N truth table of intermediate relation `name`."""
-        return self.table(self.knowledge.spatial.relation(name).formula)
-
     # ------------------------------------------------------------------ predicates
     def index_of(self, names: tuple[str, ...]) -> list[int]:
         """Positions of `names` in the scene; ModelError naming the first missing one."""
@@ -360,12 +356,6 @@ class _Pass:
         own = counted[:, cols]
         left = total[:, None] - own
         return np.asarray(left == 0) if all_of else np.asarray(left > 0)
-
-
-
-def positions(ev: Evaluator, names: list[str]) -> Index:
-    """Scene positions of `names`, as an index array."""
-    return np.array(ev.index_of(tuple(names)), dtype=np.intp)
 
 
 def quantifier_depth(f: Formula, knowledge: Knowledge) -> int:

@@ -45,7 +45,6 @@ def pair_rows(scene: Scene, only: Sequence[str] = ()) -> Iterator[dict[str, Any]
                 yield {"a": a, "b": b, **rel, "directions": way}
 
 
-
 def pair_count(scene: Scene, only: Sequence[str] = ()) -> int:
     """How many ordered pairs `pair_rows` lists."""
     n, k = len(scene.names), len(set(only))

@@ -187,16 +187,15 @@ def _lifted(model: Compiled, ab: Abstraction, run: _Run, times: dict[str, float]
     times["plan"] = seconds
     if status == "timeout":
         return PlanResult("timeout", (), run.planner, label, times, f"{message} (lifted)")
-    why = message
-    if status == "solved":
-        started = time.perf_counter()
-        try:
-            steps = bind(ab, _named(raw, lifted_names), State.initial(model.problem))
-        except BindError as e:
-            why = str(e)
+    if status != "solved":
+        return _fallback(model, run, times, label, message or status)
+    started = time.perf_counter()
+    try:
+        steps = bind(ab, _named(raw, lifted_names), State.initial(model.problem))
+    except BindError as e:
         times["bind"] = time.perf_counter() - started
-    if why:
-        return _fallback(model, run, times, label, why)
+        return _fallback(model, run, times, label, str(e))
+    times["bind"] = time.perf_counter() - started
     why_not = _check(model, Names(model), steps, times, run.validator, run.read)
     if why_not is not None:
         return PlanResult("error", (), run.planner, label, times, "the bound plan does not "
@@ -330,11 +329,11 @@ def _plan(model: Compiled, planner: str, configuration: str | None, timeout: flo
     started = time.perf_counter()
     times: dict[str, float] = {}
     ab = None
-    read = own_validator.ReadBack(model) if validator in ("kitcomp", "both") else None
-    if formulation == "faithful":
-        run = _Run(planner, configuration, timeout, ENHSP_DEFAULT, validator, read)
-    else:
-        run = _Run(planner, configuration, timeout, ENHSP_LIFTED_DEFAULT, validator, read)
+    default = ENHSP_DEFAULT if formulation == "faithful" else ENHSP_LIFTED_DEFAULT
+    run = _Run(planner, configuration, timeout, default, validator)  # checks the configuration
+    if validator in ("kitcomp", "both"):
+        run.read = own_validator.ReadBack(model)
+    if formulation == "lifted":
         try:
             ab = abstraction(model)
         except PlanningError as e:

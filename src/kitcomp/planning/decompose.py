@@ -24,13 +24,13 @@ simulated on that group's sub-problem before it is used; if it does not reach th
 the sub-problem is planned.
 
 The state is kept in buckets, one per set of key objects a fact may be seen by, so a group's
-sub-problem is built and written back in time proportional to its own size: the cost of an order
-grows linearly with its kits.
+view of the state is built and written back in time proportional to its own size, and a group
+whose sub-plan is reused costs no more than that. Only a group that is planned scans every
+object (the shared ones, such as the parts in the parts trays, belong to its sub-problem).
 """
 
 from __future__ import annotations
 
-import re
 from collections import defaultdict
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
@@ -47,6 +47,7 @@ from kitcomp.model import (
     Problem,
     Status,
 )
+from kitcomp.model.kitting import natural_key
 from kitcomp.model.state import State, applicable, apply, comparison_holds
 from kitcomp.progress import Progress, silent
 
@@ -55,11 +56,6 @@ Solver = Callable[[Compiled], tuple[Status, Sequence[PlanStep], str]]
 _Scope = frozenset[str]
 _FAILED = {"unsolvable": "has no plan", "timeout": "was not solved in time", "error": "failed"}
 _ALL: _Scope = frozenset({"*"})
-
-
-def _natural(name: str) -> tuple[object, ...]:
-    """Sort key that puts kit_2 before kit_10."""
-    return tuple((1, int(t)) if t.isdigit() else (0, t) for t in re.split(r"(\d+)", name) if t)
 
 
 def _objects(c: Condition) -> set[str]:
@@ -101,7 +97,7 @@ def split_goal(model: Compiled) -> Split | None:
                 continue
             rank = (len(groups), len(domain.ancestors(key_type)), key_type)
             if best is None or rank[:2] > best[0][:2]:
-                ordered = tuple((k, tuple(groups[k])) for k in sorted(groups, key=_natural))
+                ordered = tuple((k, tuple(groups[k])) for k in sorted(groups, key=natural_key))
                 best = (rank, Split(key_type, ordered))
     return best[1] if best is not None else None
 
@@ -138,6 +134,16 @@ class _Scopes:
         self.scopes_of: dict[str, list[_Scope]] = {
             k: [_ALL, frozenset({k}), *sorted((s for s in partial if k in s), key=sorted)]
             for k in split.keys}
+        self.own: dict[str, list[KittingObject]] = defaultdict(list)  # objects only k sees
+        for o in problem.objects:
+            scope = self.object_scope[o.name]
+            if scope is not _ALL and len(scope) == 1 and o.name not in self.keys:
+                self.own[next(iter(scope))].append(o)
+
+    def seen(self, key: str, objects: Iterable[KittingObject]) -> list[KittingObject]:
+        """The objects group `key` sees, in the problem's order."""
+        return [o for o in objects
+                if self.object_scope[o.name] is _ALL or key in self.object_scope[o.name]]
 
     def of(self, args: Iterable[str]) -> _Scope | None:
         """The groups that see a fact over `args` (`_ALL`: every group), or None: no group."""
@@ -194,9 +200,7 @@ class _Buckets:
 
 def _own(key: str, scopes: _Scopes, model: Compiled) -> dict[str, str]:
     """Placeholder names for the key and the objects tied to it only."""
-    own = sorted((o for o in model.problem.objects
-                  if o.name != key and scopes.object_scope[o.name] == frozenset({key})),
-                 key=lambda o: (o.type, _natural(o.name)))
+    own = sorted(scopes.own[key], key=lambda o: (o.type, natural_key(o.name)))
     return {key: "#0", **{o.name: f"#{i}" for i, o in enumerate(own, start=1)}}
 
 
@@ -295,9 +299,8 @@ def plan_per_kit(model: Compiled, split: Split, solve: Solver,
         if sub_steps is not None:
             reused += 1
         else:
-            kept = [o for o in model.problem.objects
-                    if scopes.object_scope[o.name] is _ALL or key in scopes.object_scope[o.name]]
-            status, found, message = solve(sub_model(model, view, goal, kept))
+            status, found, message = solve(sub_model(model, view, goal,
+                                                     scopes.seen(key, model.problem.objects)))
             planned += 1
             if status != "solved":
                 return PerKit(status, (), f"the sub-problem of {key} ({i} of {total}) "

@@ -78,8 +78,9 @@ JAVA_INSTALL_HINT = (
 #: single-threaded process; the parallel collector's threads only compete for the cores).
 JVM_OPTIONS = ("-XX:+UseSerialGC",)
 #: For a small problem, the JVM's first-tier compiler only: a search of a second or less spends
-#: most of its time before the optimising compiler pays off (0.58x the CPU time on the 100- and
-#: 300-part lifted problems, 9 and 16 kB; 1.2x on the 1,000-part one, 42 kB; docs/planning.md).
+#: most of its time before the optimising compiler pays off (0.58x and 0.60x the CPU time on
+#: the 100- and 300-part lifted problems, 9 and 16 kB; 1.2x on the 1,000-part one, 42 kB;
+#: docs/planning.md).
 QUICK_JVM_OPTIONS = ("-XX:TieredStopAtLevel=1",)
 QUICK_PROBLEM_BYTES = 24_000
 

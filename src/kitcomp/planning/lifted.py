@@ -19,7 +19,6 @@ that cannot be bound proves nothing: the caller then plans the faithful problem.
 from __future__ import annotations
 
 import itertools
-import re
 from collections import defaultdict
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, replace
@@ -41,16 +40,12 @@ from kitcomp.model import (
     PlanStep,
     Problem,
 )
+from kitcomp.model.kitting import natural_key
 from kitcomp.model.soap import condition_key, effect_key
 from kitcomp.model.state import State, applicable, apply
 from kitcomp.model.vocabulary import PART
 
 SIZE_FUNCTION = "group-size"
-
-
-def _natural(name: str) -> tuple[object, ...]:
-    """Sort key that puts part_a_2 before part_a_10."""
-    return tuple(int(t) if t.isdigit() else t for t in re.split(r"(\d+)", name))
 
 
 @dataclass(frozen=True)
@@ -114,7 +109,7 @@ def _groups(problem: Problem, part_types: frozenset[str]) -> dict[str, tuple[str
         by_signature[signature].append(part)
     groups = {}
     for members in by_signature.values():
-        ordered = tuple(sorted(members, key=_natural))
+        ordered = tuple(sorted(members, key=natural_key))
         groups[ordered[0]] = ordered
     return groups
 

@@ -27,8 +27,8 @@ part_a_tray) is false`.
 from __future__ import annotations
 
 import operator
+import threading
 from collections.abc import Callable, Sequence
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 from kitcomp.model import (
@@ -44,7 +44,6 @@ from kitcomp.model import (
 from kitcomp.pddl.names import Names
 from kitcomp.pddl.plans import RawStep
 
-NAME = "kitcomp"
 OBJECT = "object"
 
 _Key = tuple[str, ...]                      # (predicate or function, object, ...), lower case
@@ -310,17 +309,30 @@ def read_back(model: Compiled) -> tuple[Names, Compiled]:
 class ReadBack:
     """`read_back(model)`, begun in a thread as a planning request starts: the caller then only
     waits for the planner (another process), so the reading overlaps the search instead of
-    following it."""
+    following it. The thread is a daemon: a request that ends without validating (a time-out,
+    a planner error) does not wait for it."""
 
     def __init__(self, model: Compiled) -> None:
         self.model = model
-        pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="kitcomp-read-back")
-        self.future = pool.submit(read_back, model)
-        pool.shutdown(wait=False)
+        self._done: list[tuple[Names, Compiled]] = []
+        self._failed: list[BaseException] = []
+        self._thread = threading.Thread(target=self._read, name="kitcomp-read-back", daemon=True)
+        self._thread.start()
+
+    def _read(self) -> None:
+        try:
+            self._done.append(read_back(self.model))
+        except BaseException as e:  # handed to the caller, raised where it waits
+            self._failed.append(e)
 
     def of(self, model: Compiled) -> tuple[Names, Compiled] | None:
-        """The reading, when it is of `model`."""
-        return self.future.result() if model is self.model else None
+        """The reading, when it is of `model` (its error raised here)."""
+        if model is not self.model:
+            return None
+        self._thread.join()
+        if self._failed:
+            raise self._failed[0]
+        return self._done[0]
 
 
 def validate(model: Compiled, steps: Sequence[PlanStep],
@@ -334,4 +346,4 @@ def validate(model: Compiled, steps: Sequence[PlanStep],
     return check(parsed, raw)
 
 
-__all__ = ["NAME", "ReadBack", "check", "check_pddl", "read_back", "validate"]
+__all__ = ["ReadBack", "check", "check_pddl", "read_back", "validate"]
