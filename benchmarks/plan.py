@@ -29,7 +29,7 @@ from kitcomp.tools.generate import spec_for, write_cell
 
 RESULTS = Path(__file__).resolve().parent / "results"
 #: (part types, parts per kit, kits): 6, 100, 300 and 1,000 parts.
-SIZES = ((3, 2, 1), (5, 50, 2), (5, 50, 6), (5, 50, 20))
+SIZES = ((3, 6, 1), (5, 50, 2), (5, 50, 6), (5, 50, 20))
 FAITHFUL_UP_TO = 100  # parts: beyond, the per-part problem takes minutes
 NIST_PRESET = "sat-hmrph"
 RUNS = 3
@@ -72,28 +72,35 @@ def _cell_rows(cell: Path, parts: int, kits: int, runs: int, timeout: float) -> 
     faithful: list[Run] = []
     for _ in range(runs):
         ours.append(_kitcomp(cell, "lifted", timeout))
-        theirs.append(_nist(domain_file(), nist_problem, timeout))
+        if not theirs or theirs[-1].code == 0:  # once it finds no plan in time, it never will
+            theirs.append(_nist(domain_file(), nist_problem, timeout))
         if parts <= FAITHFUL_UP_TO:
             faithful.append(_kitcomp(cell, "faithful", timeout))
-    rows = [_row(parts, kits, "lifted", ours, theirs)]
+    rows = [_row(parts, kits, "lifted", ours, theirs, timeout)]
     if faithful:
-        rows.append(_row(parts, kits, "faithful", faithful, theirs))
+        rows.append(_row(parts, kits, "faithful", faithful, theirs, timeout))
     return rows
 
 
-def _row(parts: int, kits: int, formulation: str, ours: list[Run], theirs: list[Run]) -> str:
+def _row(parts: int, kits: int, formulation: str, ours: list[Run], theirs: list[Run],
+         timeout: float) -> str:
     ok = [r for r in ours if r.code == 0]
     nist_ok = [r for r in theirs if r.code == 0]
     mine = median([r.seconds for r in ok]) if ok else float("nan")
-    base = median([r.seconds for r in nist_ok]) if nist_ok else float("nan")
     p = _phases(ours)
     phases = " / ".join(f"{p[k]:.2f}" for k in ("compile", "plan", "bind", "validate")) \
         if p else "—"
-    ratio = f"{base / mine:.1f}x" if ok and nist_ok else "—"
+    if nist_ok:
+        base = median([r.seconds for r in nist_ok])
+        shown, ratio = f"{base:.2f}", f"{base / mine:.1f}x" if ok else "—"
+    elif theirs and theirs[-1].seconds >= timeout:
+        shown, ratio = f"no plan in {timeout:g}", f"> {timeout / mine:.0f}x" if ok else "—"
+    else:
+        shown, ratio = f"exit {theirs[-1].code}" if theirs else "—", "—"
     memory = median([r.peak_mb for r in ok]) if ok else float("nan")
     status = "valid" if len(ok) == len(ours) else f"exit {sorted({r.code for r in ours})}"
     return (f"| {parts:,} | {kits} | {formulation} | {mine:.2f} | {phases} | {memory:.0f} | "
-            f"{_steps(ours)} | {status} | {base:.2f} | {ratio} |")
+            f"{_steps(ours)} | {status} | {shown} | {ratio} |")
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -128,8 +135,9 @@ def main(argv: list[str] | None = None) -> None:
         "JVM start included), phases as it reports them; the plan is validated against the "
         "per-part problem before it is printed. *NIST formulation*: NIST's hand-written "
         "domain-fluents.pddl with a problem for the same cell (benchmarks/nist_formulation.py), "
-        f"ENHSP alone with `-planner {NIST_PRESET}`, not validated. Peak memory: the whole "
-        "process tree (Python and the JVM), sampled.",
+        f"ENHSP alone with `-planner {NIST_PRESET}`, not validated; after one run that finds "
+        f"no plan within {args.timeout:g} s it is not run again for that cell. Peak memory: "
+        "the whole process tree (Python and the JVM), sampled.",
         "",
         *header,
         *rows,
