@@ -94,6 +94,20 @@ def test_a_pose_far_from_the_world_is_refused(point: list[float], tmp_path: Path
     assert not picture.exists()
 
 
+@pytest.mark.parametrize(("ref", "why"), [("parts_stand", "itself"), ("world", "'world' frame")])
+def test_an_object_declared_in_itself_or_the_world_is_refused(ref: str, why: str,
+                                                              tmp_path: Path) -> None:
+    doc = _doc()
+    assert doc["objects"][1]["name"] == "parts_stand"
+    doc["objects"][1]["declared"] = [{"relation": "On", "ref": "work_table_1"},
+                                     {"relation": "In", "ref": ref}]
+    scene = _write(doc, tmp_path / "declared.json")
+    picture = tmp_path / "declared.png"
+    result = invoke(["check-predicates", scene, "--plot", picture])
+    refused(result, scene, "$.objects[1].declared[1].ref", ("parts_stand", why))
+    assert not picture.exists()
+
+
 def _crowded(tmp_path: Path, extra: int) -> Path:
     doc = _doc()
     part = next(o for o in doc["objects"] if o["class"] == "Part")

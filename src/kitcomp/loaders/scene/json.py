@@ -141,9 +141,9 @@ def scene_from_doc(
                mesh_outside)
     _validate_schema(doc, ctx)
     specs = _read_objects(doc["objects"], ctx)
+    _check_declared(specs, ctx)
     order = _chain_order(specs, ctx)
     objects = _place(specs, order, ctx)
-    _check_declared(specs, ctx)
     return Scene(
         objects=objects,
         tolerance=_tolerance(doc, objects, ctx),
@@ -424,6 +424,8 @@ def _check_declared(specs: list[_Spec], ctx: _Ctx) -> None:
     for s in specs:
         for k, (_, other) in enumerate(s.declared):
             if other == s.name or other not in names:
-                why = "itself" if other == s.name else f"unknown object {other!r}"
+                why = ("itself" if other == s.name else
+                       f"the {WORLD!r} frame (only an object holds another)" if other == WORLD
+                       else f"unknown object {other!r}")
                 raise ModelError(f"declared in or on {why}",
                                  ctx.where(f"$.objects[{s.index}].declared[{k}].ref", s.name))
