@@ -17,6 +17,7 @@ from kitcomp.pddl.emit import write_domain
 from kitcomp.pddl.names import Names
 
 from .conftest import ROOT
+from .refusals import invoke, nothing_in, refusal
 
 NIST = ROOT / "tests" / "data" / "nist"
 SOAP_FILES = [NIST / "soapClasses.owl", NIST / "soapInstances.owl",
@@ -200,6 +201,26 @@ def test_bad_input_in_nists_dialect_is_one_error_naming_the_iri(case: str,
             load_knowledge(files)
     assert expected in error.value.message()
     assert "\n" not in error.value.message()
+
+
+@pytest.mark.parametrize(("prop", "value", "datatype", "said"), [
+    ("hasFunctionToDecimalBool_DecimalNumber", "NaN", "decimal", "'nan'"),
+    ("hasFunctionToDecimalBool_DecimalNumber", "1e400", "double", "'inf'"),
+    ("hasActionParameterSet_ActionParameterPosition", "INF", "double", "'inf'"),
+])
+def test_a_number_that_is_not_finite_is_refused_naming_the_iri(
+        prop: str, value: str, datatype: str, said: str, tmp_path: Path) -> None:
+    files = _broken(tmp_path, rf"(DataPropertyAssertion\(soap:{prop} (:\S+)\s+)\"[^\"]*\"\S+\)",
+                    rf'\1"{value}"^^xsd:{datatype})')
+    out = tmp_path / "out"
+    result = invoke(["compile", *files, "--init", NIST / "kittingInstancesInit1.owl",
+                     "--goal", NIST / "kittingInstancesGoal1.owl", "-o", out])
+    errors = "".join(ln for ln in result.stderr.splitlines(keepends=True)
+                     if not ln.startswith("kitcomp: warning: "))  # NIST's comment lines, imports
+    line = refusal(errors, result.stdout, result.exit_code, files[1], None,
+                   (f"{prop} {said} is not a finite number",))
+    assert f"<{KTW}" in line
+    nothing_in(out)
 
 
 def test_kitcomp_compile_writes_nists_domain(tmp_path: Path,

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 from kitcomp.errors import ModelError
 from kitcomp.loaders.graph import Lit, is_blank, local_name
 from kitcomp.loaders.nist import vocab as n
@@ -61,13 +63,18 @@ class Individuals:
         return values[0] if values else ""
 
     def number(self, iri: str, prop: str, what: str) -> float:
-        """The one numeric literal of `prop` on `iri`."""
+        """The one numeric literal of `prop` on `iri`: a finite number (NaN, infinity and
+        values beyond a float's range are refused: they are no quantity PDDL can hold)."""
         text = self.text(iri, prop, what)
         try:
-            return float(text)
+            value = float(text)
         except ValueError:
             raise ModelError(f"{what}: {local_name(prop)} {text!r} is not a number",
                              self.where(iri)) from None
+        if not math.isfinite(value):
+            raise ModelError(f"{what}: {local_name(prop)} {text!r} is not a finite number",
+                             self.where(iri))
+        return value
 
     def description(self, iri: str, prop: str | None = None) -> str:
         """An individual's description (NIST's start with ';', a PDDL comment mark), or ''."""
