@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -99,8 +100,9 @@ def load_cell_parts(
 
 def _read_ontologies(ontologies: Sequence[str | Path]) -> tuple[Schema, Domain]:
     given = [Path(p) for p in ontologies] or default_ontologies()
-    files = follow_imports([(p, read_graph(p, f"o{i}.")) for i, p in enumerate(given)],
-                           lambda p: read_graph(p, f"o{p.name}."))
+    number = itertools.count()  # each file's blank nodes its own, whatever the file is named
+    files = follow_imports([(p, read_graph(p, f"o{next(number)}.")) for p in given],
+                           lambda p: read_graph(p, f"o{next(number)}."))
     onto_paths = [p for p, _ in files]
     onto_graphs = [g for _, g in files]
     graph = merge(onto_graphs, ", ".join(str(p) for p in onto_paths))
