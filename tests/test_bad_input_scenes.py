@@ -13,7 +13,7 @@ from typing import Any
 
 import pytest
 
-from .conftest import EXAMPLE
+from .conftest import EXAMPLE, ROOT
 from .refusals import invoke, nothing_in, refused, run
 
 SCENE = EXAMPLE / "scenes" / "00-initial.json"
@@ -167,6 +167,37 @@ def test_a_link_out_of_the_folder_is_outside(tmp_path: Path) -> None:
     scene = _with_mesh(tmp_path, "part.obj")
     os.symlink("/etc/passwd", scene.parent / "part.obj")
     refused(invoke(["check-predicates", scene]), scene, None, ("lies outside",))
+
+
+def _owl_with_mesh(tmp_path: Path, file: str) -> Path:
+    """NIST's init workstation in OWL, the changing station's shape an ExternalShape (mesh)."""
+    import re
+
+    text = (ROOT / "tests" / "data" / "nist" / "kittingInstancesInit1.owl").read_text(
+        encoding="utf-8")
+    boxy = re.compile(r"ClassAssertion\(ktw:BoxyShape :shape_changing_station_base\).*?"
+                      r"// 4 end ktw:BoxyShape", re.S)
+    text, n = boxy.subn(
+        "ClassAssertion(ktw:ExternalShape :shape_changing_station_base)\n"
+        "DataPropertyAssertion(ktw:hasExternalShape_ModelFileName "
+        f":shape_changing_station_base \"{file}\"^^xsd:string)", text)
+    assert n == 1
+    scene = tmp_path / "cell" / "init.owl"
+    scene.parent.mkdir(parents=True, exist_ok=True)
+    scene.write_text(text, encoding="utf-8")
+    return scene
+
+
+def test_allow_mesh_outside_reads_it_for_a_workstation_in_owl_too(tmp_path: Path) -> None:
+    (tmp_path / "station.obj").write_text(TETRAHEDRON, encoding="utf-8")
+    scene = _owl_with_mesh(tmp_path, "../station.obj")
+    result = invoke(["check-predicates", scene])
+    errors = [ln for ln in result.stderr.splitlines() if not ln.startswith("kitcomp: warning:")]
+    assert result.exit_code == 2
+    assert len(errors) == 1 and "lies outside the scene's folder" in errors[0], errors
+    result = invoke(["check-predicates", scene, "--allow-mesh-outside"])
+    assert result.exit_code == 0, result.stderr
+    assert "spatial predicate bindings hold" in result.stdout.splitlines()[-1]
 
 
 @pytest.mark.parametrize("device", ["/dev/zero", "fifo"])

@@ -62,7 +62,8 @@ def read_any_scene(
         from kitcomp.loaders.registry import read_graph
         from kitcomp.loaders.scene.owl import read_owl_scene
 
-        return read_owl_scene(read_graph(p), p, known_classes, max_mesh_bytes=max_mesh_bytes)
+        return read_owl_scene(read_graph(p), p, known_classes, max_mesh_bytes=max_mesh_bytes,
+                              mesh_outside=mesh_outside)
     try:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError as e:

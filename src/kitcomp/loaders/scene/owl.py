@@ -28,15 +28,17 @@ MAX_DEPTH = 64
 
 def read_owl_scene(
     graph: Graph, path: Path, known_classes: Set[str] | None = None,
-    *, max_mesh_bytes: int = MAX_MESH_BYTES,
+    *, max_mesh_bytes: int = MAX_MESH_BYTES, mesh_outside: bool = False,
 ) -> tuple[Scene, tuple[str, ...]]:
-    """The scene of the kitting workstation individual in `graph` (read from `path`)."""
+    """The scene of the kitting workstation individual in `graph` (read from `path`); mesh files
+    (ExternalShapes) must lie in its folder tree unless `mesh_outside`."""
     from kitcomp.loaders.scene.xml import workstation_document
 
     root = workstation_tree(graph, str(path))
     doc, locate = workstation_document(root, path)
     scene = scene_from_doc(doc, str(path), path.parent, known_classes,
-                           max_mesh_bytes=max_mesh_bytes, locate=locate)
+                           max_mesh_bytes=max_mesh_bytes, locate=locate,
+                           mesh_outside=mesh_outside)
     return scene, ()
 
 
