@@ -177,3 +177,48 @@ def test_an_owl_file_without_a_workstation_is_refused(tmp_path: Path) -> None:
     assert code == 2
     assert err[-1] == (f"kitcomp: {path}: an OWL scene holds one individual of class "
                        "KittingWorkstation; this file holds 0")
+
+
+def _init_owl_with(tmp_path: Path, old: str, new: str) -> Path:
+    """NIST's init workstation in OWL with `old` replaced by `new` (once)."""
+    text = (NIST / "kittingInstancesInit1.owl").read_text(encoding="utf-8")
+    assert text.count(old) == 1, old
+    path = tmp_path / "init.owl"
+    path.write_text(text.replace(old, new), encoding="utf-8")
+    return path
+
+
+def test_a_class_whose_name_ends_in_individual_is_the_objects_class(tmp_path: Path) -> None:
+    path = _init_owl_with(tmp_path, "ClassAssertion(ktw:KitTray :kit_tray_1)",
+                          "ClassAssertion(ktw:KitTrayIndividual :kit_tray_1)")
+    code, _, err = _run("check-predicates", str(path), "--ontology",
+                        str(NIST / "soapInstances.owl"))
+    assert code == 2
+    assert "'KitTrayIndividual' is not a class of the Kitting ontology" in err[-1]
+    assert "kit_tray_1" in err[-1]
+
+
+LENGTH = '''DataPropertyAssertion(ktw:hasBoxyShape_Length :shape_changing_station_base
+                      "0.420000"^^xsd:decimal)'''
+
+
+@pytest.mark.parametrize("seed", ["0", "1", "2", "3"])
+def test_properties_of_one_local_name_are_read_in_iri_order_whatever_the_hash_seed(
+        seed: str, tmp_path: Path) -> None:
+    """Two Length values, in NIST's namespace and another: NIST's (its IRI sorts first) is read,
+    in every process (string hashes change between processes)."""
+    import os
+    import subprocess
+    import sys
+
+    path = _init_owl_with(tmp_path, LENGTH, LENGTH + '''
+DataPropertyAssertion(<urn:other#hasBoxyShape_Length> :shape_changing_station_base
+                      "0.900000"^^xsd:decimal)''')
+    code = ("import warnings; warnings.simplefilter('ignore')\n"
+            "from kitcomp.loaders.scene import read_any_scene\n"
+            f"o = read_any_scene({str(path)!r})[0].get('changing_station_1')\n"
+            "print(round(max(h - lo for lo, h in zip(o.lo, o.hi)), 6))\n")
+    env = {**os.environ, "PYTHONHASHSEED": seed}
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
+                          timeout=120, check=True)
+    assert done.stdout.strip() == "0.5"  # its height; the length read is 0.42, not 0.9

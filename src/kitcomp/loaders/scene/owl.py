@@ -17,6 +17,7 @@ from typing import Any
 from kitcomp.errors import LoadError
 from kitcomp.loaders.graph import Graph, Lit, is_blank, local_name
 from kitcomp.loaders.scene.json import MAX_MESH_BYTES, scene_from_doc
+from kitcomp.loaders.vocab import NAMED_INDIVIDUAL
 from kitcomp.loaders.xml import XSI_TYPE
 from kitcomp.model.scene import Scene
 
@@ -62,12 +63,12 @@ class _Tree:
 
     def element(self, tag: str, iri: str, path: set[str], depth: int) -> Any:
         e = self.etree.Element(tag)
-        classes = [local_name(t) for t in self.graph.types(iri) if not t.endswith("Individual")]
+        classes = [local_name(t) for t in self.graph.types(iri) if t != NAMED_INDIVIDUAL]
         if classes:
             e.set(XSI_TYPE, f"{min(classes)}Type")
         self.etree.SubElement(e, "Name").text = local_name(iri)
         self.done.add(iri)
-        for prop in sorted(self.graph.predicates(iri), key=local_name):
+        for prop in sorted(self.graph.predicates(iri), key=lambda p: (local_name(p), p)):
             name = local_name(prop)
             if not name.startswith("has") or "_" not in name:
                 continue
