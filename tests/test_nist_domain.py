@@ -181,6 +181,10 @@ BROKEN = {
     "an RCC8Set test that is no test": (
         r'"X-EC or Y-EC or Z-EC"', '"X-EC or Y-Touching"', 1,
         "RCC8Set 'X-EC or Y-Touching' cannot be read: 'Y-Touching' at column 9 is not a test"),
+    "a precondition member of a class named ...NamedIndividual": (
+        r"ClassAssertion\(soap:F2DGreaterTakeKitTray :f2d-TakeKitTray\)",
+        "ClassAssertion(soap:StrayNamedIndividual :f2d-TakeKitTray)", 1,
+        f"links to <{KTW}f2d-TakeKitTray> (StrayNamedIndividual); a Precondition holds"),
     "a parameter type that is no class": (
         r'(hasActionParameterSet_ActionParameter :robot-TakePart\s+)"Robot"', r'\1"Robto"', 1,
         f"<{KTW}robot-TakePart>: parameter of action take-part: 'Robto' is no class of the "

@@ -19,6 +19,7 @@ from kitcomp.loaders.graph import local_name
 from kitcomp.loaders.nist import vocab as n
 from kitcomp.loaders.nist.individuals import Individuals
 from kitcomp.loaders.schema import Schema
+from kitcomp.loaders.vocab import NAMED_INDIVIDUAL
 from kitcomp.model import (
     Action,
     Atom,
@@ -236,6 +237,6 @@ class _Action:
 
     def _unknown(self, member: str, rule: str) -> ModelError:
         classes = ", ".join(local_name(t) for t in sorted(self.ind.graph.types(member))
-                            if not t.endswith("NamedIndividual")) or "no class"
+                            if t != NAMED_INDIVIDUAL) or "no class"
         return ModelError(f"{self.what} links to <{member}> ({classes}); {rule}",
                           self.ind.where(self.iri))
