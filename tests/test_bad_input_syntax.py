@@ -232,3 +232,23 @@ def test_a_nul_in_the_declared_encoding_is_refused(tmp_path: Path) -> None:
     goal.write_bytes((EXAMPLE / "goal.owl").read_bytes().replace(b'"utf-8"', b'"utf-\x00"', 1))
     refused(invoke(["compile", "--init", EXAMPLE / "init.owl", "--goal", goal,
                     "-o", tmp_path / "out"]), goal, "line 1", ("encoding",))
+
+
+@pytest.mark.parametrize("syntax", ["owlxml", "ofn"])
+def test_a_bad_literal_in_a_converted_syntax_names_its_individual_not_a_hidden_line(
+        syntax: str, tmp_path: Path) -> None:
+    """OWL/XML and OWL functional syntax are read through RDF/XML: the error names what the
+    user wrote (individual, property, value), never a line of the RDF/XML."""
+    text = (EXAMPLE / "init.owl").read_text(encoding="utf-8")
+    good = '<Literal datatypeIRI="http://www.w3.org/2001/XMLSchema#decimal">4</Literal>'
+    assert good in text
+    init = tmp_path / "init.owl"
+    init.write_text(text.replace(good, good.replace(">4<", ">four<"), 1), encoding="utf-8")
+    if syntax == "ofn":
+        init = _convert(init, "ofn", tmp_path)
+    out = tmp_path / "out"
+    line = refused(invoke(["compile", "--init", init, "--goal", GOAL, "-o", out]), init, None,
+                   ("<https://kitcomp.org/examples/a2b2c1#init.quantity-partstray.part_a_tray>: ",
+                    "hasFunction_Value value 'four' is not a valid xsd:decimal"))
+    assert "line" not in line and "RDF/XML" not in line
+    nothing_in(out)

@@ -7,6 +7,7 @@ parser is used the same way.
 
 from __future__ import annotations
 
+import html
 import io
 import re
 from collections.abc import Callable
@@ -69,16 +70,26 @@ def _parser(syntax: str) -> Callable[[Any, _Collector], None]:
     return pure
 
 
-def parse(data: bytes, syntax: str, source: str, blank_prefix: str) -> list[Triple]:
-    """The triples of `data` (RDF/XML or N-Triples); imports are not followed."""
+def parse(data: bytes, syntax: str, source: str, blank_prefix: str,
+          written_as: str | None = None) -> list[Triple]:
+    """The triples of `data` (RDF/XML or N-Triples); imports are not followed.
+
+    `written_as` names the syntax of the user's file when `data` was converted from it (OWL
+    functional syntax, OWL/XML, Turtle): an error then names no line of `data` (a text the user
+    never saw) but the individual, property and value that are wrong, and the user's syntax.
+    """
     import owlready2
 
     sink = _Collector()
     try:
         _parser(syntax)(io.BytesIO(data), sink)
     except owlready2.OwlReadyOntologyParsingError as e:
+        if written_as is not None:
+            raise LoadError(_converted_message(e, data, written_as), source) from None
         raise LoadError(_message(e, syntax, data), source) from None
     except (ValueError, UnicodeDecodeError, IndexError) as e:
+        if written_as is not None:
+            raise LoadError(f"not valid {written_as} ({_detail(e)})", source) from None
         if syntax == "ntriples":
             from kitcomp.loaders.turtle import explain_ntriples
 
@@ -105,6 +116,32 @@ def _message(error: BaseException, syntax: str, data: bytes) -> str:
         reason = ": " + xml_reason(reason) + (f" '{prefix}:'" if prefix else "")
     where = f"line {line.group(1)}: " if line else ""
     return f"{where}not valid {_LABEL[syntax]}{reason}"
+
+
+#: A literal in RDF/XML, on one line: (property, datatype, lexical form).
+_LITERAL = re.compile(rb"<([\w.:-]+)\b[^>]*\brdf:datatype=\"([^\"]*)\"[^>]*>([^<]*)</")
+_SUBJECT = re.compile(rb"rdf:about=\"([^\"]*)\"")
+
+
+def _converted_message(error: BaseException, data: bytes, written_as: str) -> str:
+    """What is wrong in a file converted to RDF/XML, in terms of the file the user wrote: the
+    literal that does not read as its datatype, and its individual, when that is the cause."""
+    line = re.search(r"line (\d+)", _detail(error))
+    if line is not None:
+        lines = data.split(b"\n", int(line.group(1)))
+        number = int(line.group(1))
+        found = _LITERAL.search(lines[number - 1]) if len(lines) >= number else None
+        if found is not None:
+            before = b"\n".join(lines[: number - 1])
+            subjects = _SUBJECT.findall(before)
+            who = f"<{subjects[-1].decode(errors='replace')}>: " if subjects else ""
+            prop, datatype, value = (g.decode(errors="replace") for g in found.groups())
+            kind = datatype.rpartition("#")[2] or datatype
+            return (f"{who}{prop.rpartition(':')[2]} value {html.unescape(value)!r} is not "
+                    f"a valid xsd:{kind}")
+    cause = error.__cause__ or error.__context__
+    reason = re.sub(r":?\s*line \d+, column \d+$", "", _detail(cause)) if cause else ""
+    return f"not valid {written_as}" + (f": {xml_reason(reason)}" if reason else "")
 
 
 def _unbound_prefix(data: bytes, line: int, column: int) -> str:

@@ -22,6 +22,8 @@ _CONVERTERS: dict[str, tuple[str, str, str]] = {
     "ofn": ("kitcomp.loaders.horned", "to_rdfxml", "rdfxml"),
     "owlxml": ("kitcomp.loaders.horned", "to_rdfxml", "rdfxml"),
 }
+#: The names of the converted syntaxes, for errors found after conversion.
+_WRITTEN_AS = {"turtle": "Turtle", "ofn": "OWL functional syntax", "owlxml": "OWL/XML"}
 
 
 def read_graph(path: Path, blank_prefix: str = "b") -> Graph:
@@ -40,14 +42,15 @@ def read_graph(path: Path, blank_prefix: str = "b") -> Graph:
     if syntax in ("rdfxml", "owlxml"):
         check_xml_safety(data, path)
     check_depth(data, syntax, path)
+    written_as = None
     if syntax in _CONVERTERS:
         module, function, syntax_out = _CONVERTERS[syntax]
         convert = getattr(importlib.import_module(module), function)
         data = convert(data, source) if syntax == "turtle" else convert(data, syntax, source)
-        syntax = syntax_out
+        written_as, syntax = _WRITTEN_AS[syntax], syntax_out
     from kitcomp.loaders import owlready
 
-    return Graph(owlready.parse(data, syntax, source, blank_prefix), source)
+    return Graph(owlready.parse(data, syntax, source, blank_prefix, written_as), source)
 
 
 def syntax_of(path: Path) -> str:
