@@ -235,6 +235,20 @@ def test_reads_back_what_kitcomp_writes(a2b2c1: Compiled) -> None:
     assert back.problem.goal == a2b2c1.problem.goal
 
 
+def test_a_goal_read_back_is_sorted_and_each_condition_once(a2b2c1: Compiled) -> None:
+    """The problem's goal in another order, one condition written twice: the same goal."""
+    names = Names(a2b2c1)
+    text = problem_text(a2b2c1, names)
+    head, goal = text.split("(:goal (and\n", 1)
+    conditions = [ln.strip() for ln in goal.splitlines() if ln.strip().startswith("(")]
+    conditions[-1] = conditions[-1].removesuffix("))")
+    assert len(conditions) == len(a2b2c1.problem.goal) >= 2, goal
+    shuffled = [*reversed(conditions), conditions[0]]
+    changed = head + "(:goal (and\n    " + "\n    ".join(shuffled) + "))\n)\n"
+    back = read_pddl(domain_text(a2b2c1, names), changed)
+    assert back.problem.goal == a2b2c1.problem.goal
+
+
 def test_reads_nist_numeric_domain() -> None:
     """NIST's hand-written numeric domain (`:fluents`, comments after type names) is read."""
     domain = SHARED / "nist" / "domain-fluents.pddl"

@@ -245,7 +245,7 @@ def _problem(parsed: Any, domain: Domain, where: str) -> Problem:
             values[term] = float(fact.operands[1].value)
         else:
             raise _fail(f"unsupported initial fact {fact}", where)
-    goal = tuple(_conditions(parsed.goal, f"{where}: goal"))
+    goal = tuple(sorted(set(_conditions(parsed.goal, f"{where}: goal")), key=condition_key))
     domain_name = str(parsed.domain_name) if parsed.domain_name is not None else domain.name
     try:
         return Problem(str(parsed.name), domain_name, tuple(_unique(objects, where)),
