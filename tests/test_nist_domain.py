@@ -288,6 +288,29 @@ def test_nists_soap_xml_without_its_schema_is_refused(tmp_path: Path) -> None:
     assert not (tmp_path / "out").exists()
 
 
+def _soap_xml_compile(soap: Path, out: Path) -> Any:
+    return invoke(["compile", soap, "--init", NIST / "kittingInstancesInit1.owl",
+                   "--goal", NIST / "kittingInstancesGoal1.owl", "-o", out])
+
+
+def test_nists_soap_schema_is_read_within_the_size_limit(tmp_path: Path) -> None:
+    import shutil
+
+    from kitcomp.loaders.sniff import MAX_FILE_BYTES
+
+    copy = tmp_path / "soapInstances.xml"
+    shutil.copy(NIST / "soapInstances.xml", copy)
+    with (tmp_path / "soap.xsd").open("wb") as f:  # sparse: takes no room on the disk
+        f.truncate(MAX_FILE_BYTES + 1)
+    out = tmp_path / "out"
+    result = _soap_xml_compile(copy, out)
+    errors = [ln for ln in result.stderr.splitlines() if not ln.startswith("kitcomp: warning:")]
+    assert result.exit_code == 2
+    assert errors == [f"kitcomp: {tmp_path / 'soap.xsd'}: file is {MAX_FILE_BYTES + 1} bytes, "
+                      f"over the limit of {MAX_FILE_BYTES}"]
+    nothing_in(out)
+
+
 @pytest.mark.parametrize("case", ["a parameter type that is no class",
                                   "an unparsable RCC8Set"])
 def test_bad_input_in_nists_dialect_exits_2_with_one_line(case: str, tmp_path: Path) -> None:

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import functools
 import re
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -246,10 +246,11 @@ def _type_decl(node: Any, namespace: str, simple: dict[str, str], complex_names:
     return TypeDecl(name, namespace, base, own, source, node.sourceline or 0)
 
 
-def read_schema_model(paths: list[Path]) -> SchemaModel:
-    """The complexTypes and global elements of the schema files `paths`."""
-
-    trees = [read_schema_file(path) for path in paths]
+def read_schema_model(paths: list[Path], read: Mapping[Path, Any] | None = None) -> SchemaModel:
+    """The complexTypes and global elements of the schema files `paths`; the trees in `read`
+    (from `read_schema_file`) are used as they are, the other files read."""
+    known = read or {}
+    trees = [known[path] if path in known else read_schema_file(path) for path in paths]
     simple = _simple_types(trees)
     complex_names = {n.get("name", "") for t in trees
                      for n in t.getroot().iterfind(f"{{{XS}}}complexType")}

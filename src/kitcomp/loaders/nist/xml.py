@@ -20,7 +20,14 @@ from kitcomp.errors import LoadError, warn
 from kitcomp.loaders.graph import OWL, RDF_TYPE, RDFS, XSD, Graph, Lit, Triple
 from kitcomp.loaders.nist import vocab as n
 from kitcomp.loaders.xml import XSI_TYPE, children, local_name, parse_xml, text_of
-from kitcomp.loaders.xsd import XS, XSI, SchemaModel, TypeDecl, read_schema_model
+from kitcomp.loaders.xsd import (
+    XS,
+    XSI,
+    SchemaModel,
+    TypeDecl,
+    read_schema_file,
+    read_schema_model,
+)
 
 ROOT = "SOAP"
 SCHEMA = "soap.xsd"
@@ -30,8 +37,9 @@ _REFERENCE_TYPES = ("IDREF", "IDREFS", "NameRefType")
 def read_soap_xml(data: bytes, path: Path) -> Graph:
     """The triples of NIST's SOAP XML file `data` (read from `path`), in NIST's OWL terms."""
     root = parse_xml(data, path)
-    schemas = _schema_files(root, path)
-    model = read_schema_model(schemas)
+    schema, given = _schema(root, path)
+    schemas = [given, *_included(schema, given)]
+    model = read_schema_model(schemas, {given: schema})
     soap_types = {t.name for t in model.types.values() if Path(t.source) == schemas[0]}
     converter = _Converter(model, soap_types, path)
     triples = list(converter.classes())
@@ -39,9 +47,9 @@ def read_soap_xml(data: bytes, path: Path) -> Graph:
     return Graph(triples, str(path))
 
 
-def _schema_files(root: Any, path: Path) -> list[Path]:
-    """The file's soap.xsd (its schemaLocation, or the file of that name beside it) and the
-    schemas it includes."""
+def _schema(root: Any, path: Path) -> tuple[Any, Path]:
+    """The tree and the path of the file's soap.xsd (its schemaLocation, or the file of that
+    name beside it), read as every input is (size-bounded, checked safe)."""
     named = str(root.get(f"{{{XSI}}}schemaLocation", "")).split()
     given = path.parent / named[-1] if named else None
     if given is None or not given.is_file():
@@ -54,10 +62,14 @@ def _schema_files(root: Any, path: Path) -> list[Path]:
             warn(f"schemaLocation {named[-1]} does not exist here; read {beside.name} beside the "
                  "file instead", str(path))
         given = beside
-    schema = parse_xml(given.read_bytes(), given)
-    included = [given.parent / str(node.get("schemaLocation"))
-                for node in schema.iterfind(f"{{{XS}}}include") if node.get("schemaLocation")]
-    return [given, *included]
+    return read_schema_file(given), given
+
+
+def _included(schema: Any, given: Path) -> list[Path]:
+    """The schema files `schema` (read from `given`) includes."""
+    return [given.parent / str(node.get("schemaLocation"))
+            for node in schema.getroot().iterfind(f"{{{XS}}}include")
+            if node.get("schemaLocation")]
 
 
 class _Converter:
