@@ -311,6 +311,25 @@ def test_nists_soap_schema_is_read_within_the_size_limit(tmp_path: Path) -> None
     nothing_in(out)
 
 
+def test_nameless_elements_on_one_line_stay_apart(tmp_path: Path) -> None:
+    """NIST's SOAP XML on one line, two parameter sets without a Name: each is its own."""
+    import re
+    import shutil
+
+    text = (NIST / "soapInstances.xml").read_text(encoding="utf-8")
+    text, n = re.subn(r"(<ActionParameterSet>)\s*<Name>[^<]*</Name>", r"\1", text, count=2)
+    assert n == 2
+    one_line = re.sub(r">\s+<", "><", text)
+    assert one_line.count("\n") < 10  # the root element's attributes; then one line
+    (tmp_path / "soapInstances.xml").write_text(one_line, encoding="utf-8")
+    shutil.copy(NIST / "soap.xsd", tmp_path)
+    shutil.copy(NIST / "kittingWorkstation.xsd", tmp_path)
+    result = _soap_xml_compile(tmp_path / "soapInstances.xml", tmp_path / "out")
+    assert result.exit_code == 0, result.stderr
+    expected, _, _ = _compile(tmp_path, [NIST / "soapInstances.xml"], "as-nist-wrote-it")
+    assert (tmp_path / "out" / "domain.pddl").read_text(encoding="utf-8") == expected
+
+
 @pytest.mark.parametrize("case", ["a parameter type that is no class",
                                   "an unparsable RCC8Set"])
 def test_bad_input_in_nists_dialect_exits_2_with_one_line(case: str, tmp_path: Path) -> None:

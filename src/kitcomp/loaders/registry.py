@@ -38,7 +38,7 @@ def read_graph(path: Path, blank_prefix: str = "b") -> Graph:
     if syntax == "nistsoap":
         from kitcomp.loaders.nist.xml import read_soap_xml
 
-        return read_soap_xml(data, path)
+        return read_soap_xml(data, path, blank_prefix)
     if syntax in ("rdfxml", "owlxml"):
         check_xml_safety(data, path)
     check_depth(data, syntax, path)

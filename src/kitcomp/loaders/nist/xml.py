@@ -12,6 +12,7 @@ derived from a Kitting type is not a Kitting class (the OWL twin does not say so
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -34,14 +35,15 @@ SCHEMA = "soap.xsd"
 _REFERENCE_TYPES = ("IDREF", "IDREFS", "NameRefType")
 
 
-def read_soap_xml(data: bytes, path: Path) -> Graph:
-    """The triples of NIST's SOAP XML file `data` (read from `path`), in NIST's OWL terms."""
+def read_soap_xml(data: bytes, path: Path, blank_prefix: str = "b") -> Graph:
+    """The triples of NIST's SOAP XML file `data` (read from `path`), in NIST's OWL terms; an
+    element without a Name is the blank node `_:<blank_prefix><n>`."""
     root = parse_xml(data, path)
     schema, given = _schema(root, path)
     schemas = [given, *_included(schema, given)]
     model = read_schema_model(schemas, {given: schema})
     soap_types = {t.name for t in model.types.values() if Path(t.source) == schemas[0]}
-    converter = _Converter(model, soap_types, path)
+    converter = _Converter(model, soap_types, path, blank_prefix)
     triples = list(converter.classes())
     triples += converter.walk(root, f"{ROOT}Type")
     return Graph(triples, str(path))
@@ -73,10 +75,13 @@ def _included(schema: Any, given: Path) -> list[Path]:
 
 
 class _Converter:
-    def __init__(self, model: SchemaModel, soap_types: set[str], path: Path) -> None:
+    def __init__(self, model: SchemaModel, soap_types: set[str], path: Path,
+                 blank_prefix: str) -> None:
         self.model = model
         self.soap_types = soap_types
         self.path = path
+        self.blank_prefix = blank_prefix
+        self.blanks = itertools.count(1)  # one per nameless element, even many on one line
 
     def iri(self, type_name: str) -> str:
         """The class IRI of complexType `type_name`."""
@@ -107,7 +112,7 @@ class _Converter:
     def subject(self, element: Any) -> str:
         name = next((c for c in children(element) if local_name(c) == "Name"), None)
         if name is None or not text_of(name):
-            return f"_:{self.path.name}.{element.sourceline}"
+            return f"_:{self.blank_prefix}{next(self.blanks)}"
         return n.KTW + text_of(name)
 
     def child(self, subject: str, type_name: str, child: Any) -> list[Triple]:
