@@ -141,8 +141,8 @@ def scene_from_doc(
                mesh_outside)
     _validate_schema(doc, ctx)
     specs = _read_objects(doc["objects"], ctx)
-    _check_declared(specs, ctx)
     order = _chain_order(specs, ctx)
+    _check_declared(specs, ctx)  # before _place: a SceneObject refuses what it finds
     objects = _place(specs, order, ctx)
     return Scene(
         objects=objects,
