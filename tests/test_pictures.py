@@ -119,3 +119,22 @@ def test_monitor_writes_a_self_contained_report_page(runner: CliRunner, tmp_path
     assert nine[2] == "snapshot" and "FAILED" in nine[4] and "part-dropped" in nine[5]
     assert nine[6].startswith("re-planned")
     assert page.cells[-1][2] == "twin"  # after the snapshots ran out, the twin's predictions
+
+
+def test_the_text_report_and_the_page_write_a_failed_literal_alike() -> None:
+    from kitcomp.cli.render import report_table
+    from kitcomp.cli.report_page import report_html
+    from kitcomp.execution.records import PhaseRecord, Report, StepRecord
+
+    failed = [{"predicate": "part-location-kit", "args": ["part_a_1", "kit_a2b2c1"],
+               "expected": True},
+              {"predicate": "robot-empty", "args": ["robot_1"], "expected": False}]
+    step = StepRecord(9, parse_step("put-part robot_1 part_a_1 kit_a2b2c1 work_table_1 "
+                                    "part_a_tray"),
+                      PhaseRecord("snapshot", "009.json"),
+                      PhaseRecord("snapshot", "009.json", failed), decision="stopped")
+    report = Report([step], status="failed", message="step 9 failed")
+    written = ["(part-location-kit part_a_1 kit_a2b2c1)", "(not (robot-empty robot_1))"]
+    assert f"FAILED: {', '.join(written)}" in report_table(report)
+    page = report_html(report, "run", lambda r: (None, "no picture"))
+    assert "FAILED<br>" + "<br>".join(written) in page

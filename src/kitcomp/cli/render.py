@@ -2,17 +2,32 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
-from typing import Any
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from kitcomp.execution.fmea import Diagnosis
+    from kitcomp.execution.records import Report
+    from kitcomp.perception.checks import Check
 
 
-def literal_text(check: Any) -> str:
+def literal(predicate: str, args: Sequence[str], expected: bool = True) -> str:
+    """A literal as PDDL writes it: `(p a b)` or `(not (p a b))`."""
+    atom = f"({' '.join((predicate, *args))})"
+    return atom if expected else f"(not {atom})"
+
+
+def literal_text(check: Check) -> str:
     """A checked literal as PDDL writes it: `(p a b)` or `(not (p a b))`."""
-    atom = f"({' '.join((check.predicate, *check.args))})"
-    return atom if check.expected else f"(not {atom})"
+    return literal(check.predicate, check.args, check.expected)
 
 
-def check_lines(checks: list[Any], explain: bool) -> Iterator[str]:
+def failed_literals(failed: Iterable[Mapping[str, Any]]) -> list[str]:
+    """The failed literals of a monitor's phase record (`{"predicate", "args", "expected"}`)."""
+    return [literal(f["predicate"], f["args"], f["expected"]) for f in failed]
+
+
+def check_lines(checks: list[Check], explain: bool) -> Iterator[str]:
     """One line per check (with its explanation when asked), then a count."""
     for c in checks:
         status = "  -  " if c.holds is None else " ok  " if c.ok else "FAIL "
@@ -28,7 +43,7 @@ def check_lines(checks: list[Any], explain: bool) -> Iterator[str]:
            + (f"; {len(failed)} fail" if failed else ""))
 
 
-def diagnosis_lines(diagnoses: list[Any], failed: bool) -> Iterator[str]:
+def diagnosis_lines(diagnoses: list[Diagnosis], failed: bool) -> Iterator[str]:
     """The failure modes found, with severity, causes, effects and remedy."""
     if failed and not diagnoses:
         yield "no known failure mode matches; re-plan from the scene"
@@ -41,7 +56,7 @@ def diagnosis_lines(diagnoses: list[Any], failed: bool) -> Iterator[str]:
             yield f"    causes: {'; '.join(m.causes)}"
         if m.effects:
             yield f"    effects: {'; '.join(m.effects)}"
-        steps = "; ".join(f"({' '.join((s.predicate, *s.args))})" for s in d.remedy)
+        steps = "; ".join(literal(s.predicate, s.args) for s in d.remedy)
         yield f"    remedy: {steps}" if steps else "    remedy: none known; re-plan"
 
 
@@ -53,21 +68,16 @@ def relation_line(row: dict[str, Any]) -> str:
             f"{signs}")
 
 
-def _failed_text(failed: list[dict[str, Any]]) -> str:
-    return ", ".join(("" if f["expected"] else "not ") + " ".join((f["predicate"], *f["args"]))
-                     for f in failed)
-
-
-def report_table(report: Any) -> str:
+def report_table(report: Report) -> str:
     """The monitor's report: each step, where it was checked, failure modes, decisions."""
     lines = [f"{'step':>4}  {'action':<72} {'checked on':<10} result"]
     for r in report.steps:
         phases = [p for p in (r.pre, r.post) if p is not None]
         on = "/".join(dict.fromkeys(p.checked_on for p in phases))
         if r.pre is not None and r.pre.failed:
-            result = "PRE FAILED: " + _failed_text(r.pre.failed)
+            result = "PRE FAILED: " + ", ".join(failed_literals(r.pre.failed))
         elif r.post is not None and r.post.failed:
-            result = "FAILED: " + _failed_text(r.post.failed)
+            result = "FAILED: " + ", ".join(failed_literals(r.post.failed))
         else:
             result = "ok" if r.post is not None else "not run"
         lines.append(f"{r.number:>4}  {r.action:<72} {on:<10} {result}")

@@ -10,7 +10,12 @@ from __future__ import annotations
 import base64
 from collections.abc import Callable
 from html import escape
-from typing import Any
+from typing import TYPE_CHECKING
+
+from kitcomp.cli.render import failed_literals
+
+if TYPE_CHECKING:
+    from kitcomp.execution.records import PhaseRecord, Report, StepRecord
 
 STYLE = """body{font-family:sans-serif;margin:1.5em;color:#222}
 table{border-collapse:collapse;font-size:13px}td,th{border:1px solid #ccc;padding:3px 6px;
@@ -19,20 +24,16 @@ vertical-align:top;text-align:left}tr.failed{background:#fde8e8}tr.twin td.on{fo
 code{font-size:12px}"""
 
 
-def _literals(failed: list[dict[str, Any]]) -> str:
-    return "<br>".join(escape(("not " if not f["expected"] else "")
-                              + f"({' '.join((f['predicate'], *f['args']))})") for f in failed)
-
-
-def _phase_cell(phase: Any) -> str:
+def _phase_cell(phase: PhaseRecord | None) -> str:
     if phase is None:
         return "<td>—</td>"
     if not phase.failed:
         return '<td class="ok">ok</td>'
-    return f'<td class="bad">FAILED<br>{_literals(phase.failed)}</td>'
+    literals = "<br>".join(escape(text) for text in failed_literals(phase.failed))
+    return f'<td class="bad">FAILED<br>{literals}</td>'
 
 
-def _row(r: Any) -> str:
+def _row(r: StepRecord) -> str:
     phases = [p for p in (r.pre, r.post) if p is not None]
     on = " / ".join(dict.fromkeys(p.checked_on for p in phases)) or "—"
     failed = any(p.failed for p in phases)
@@ -47,8 +48,8 @@ def _row(r: Any) -> str:
             f"{_phase_cell(r.pre)}{_phase_cell(r.post)}<td>{modes}</td><td>{decision}</td></tr>")
 
 
-def report_html(report: Any, title: str,
-                picture: Callable[[Any], tuple[bytes | None, str]]) -> str:
+def report_html(report: Report, title: str,
+                picture: Callable[[StepRecord], tuple[bytes | None, str]]) -> str:
     """The page; `picture(record)` gives a failed step's PNG (or None) and a note."""
     head = ("<tr><th>step</th><th>action</th><th>checked on</th><th>before (pre)</th>"
             "<th>after (post)</th><th>failure mode</th><th>decision</th></tr>")
