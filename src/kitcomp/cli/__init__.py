@@ -3,7 +3,8 @@
 Exit status: 0 success; 1 a checked predicate does not hold (check-predicates), the goal is
 proven unsolvable (plan) or a monitored run stopped short; 2 bad input (one line on stderr: where,
 and what is wrong); 3 an internal error (a bug: please report it; KITCOMP_DEBUG=1 shows the
-traceback); 4 the planner timed out; 5 the planner failed.
+traceback); 4 the planner timed out; 5 the planner failed; 141 the reader of the output went
+away (a closed pipe, as a shell reports a tool that SIGPIPE ended).
 """
 
 from __future__ import annotations
@@ -36,6 +37,3 @@ for _command in (compile_command, plan_command, simulate_command, monitor_comman
     _command.params.extend(verbosity_options())
     main.add_command(_command)
 main.params.extend(verbosity_options())
-
-if __name__ == "__main__":
-    main()

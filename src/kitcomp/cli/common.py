@@ -7,7 +7,7 @@ import os
 import re
 import sys
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from functools import wraps
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TypeVar
@@ -17,6 +17,7 @@ import click
 from kitcomp.errors import KitcompError, KitcompWarning, LoadError
 
 if TYPE_CHECKING:
+    from kitcomp.model.derivation import Origin
     from kitcomp.model.plan import PlanResult, PlanStep
     from kitcomp.model.problem import Compiled
     from kitcomp.model.scene import Scene
@@ -145,7 +146,7 @@ _NO_ARGS = getattr(click.exceptions, "NoArgsIsHelpError", ())
 
 
 def _usage_line(error: click.UsageError) -> str:
-    """`kitcomp compile: no such option '--bogus' (did you mean '--out'?); see 'kitcomp compile
+    """`kitcomp compile: no such option '--jsn' (did you mean '--json'?); see 'kitcomp compile
     --help'`: click's usage error on one line."""
     command = error.ctx.command_path if error.ctx is not None else "kitcomp"
     what = " ".join(error.format_message().split()).rstrip(".")
@@ -230,7 +231,7 @@ EXPLAIN_INIT_OPTION = click.option(
          "geometry and data, and where it came from.")
 
 
-def origin_lines(origins: Any) -> list[str]:
+def origin_lines(origins: Sequence[Origin]) -> list[str]:
     """One line per derived item: the item, then where it came from."""
     if not origins:
         return ["nothing derived: the init and goal files state their facts"]
