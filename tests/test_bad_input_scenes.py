@@ -217,3 +217,12 @@ def test_simulate_refuses_a_mesh_outside_too(tmp_path: Path) -> None:
     refused(invoke(["simulate", EXAMPLE, "--scene", scene, "--steps", "1", "-o", out]), scene,
             None, ("lies outside",))
     nothing_in(out)
+
+
+def test_a_json_file_that_is_not_json_is_called_invalid_json(tmp_path: Path) -> None:
+    scene = tmp_path / "bad.json"
+    scene.write_text("objects: none\n", encoding="utf-8")
+    result = invoke(["relations", scene])
+    assert result.exit_code == 2
+    assert result.stderr.startswith(f"kitcomp: {scene}, line 1, column 1: invalid JSON")
+    assert "Turtle" not in result.stderr

@@ -58,7 +58,7 @@ def read_any_scene(
 
         return read_xml_scene(data, p, known_classes, max_mesh_bytes=max_mesh_bytes,
                               mesh_outside=mesh_outside)
-    if not head.startswith((b"{", b"[")):
+    if not head.startswith((b"{", b"[")) and p.suffix.lower() != ".json":  # .json: JSON
         from kitcomp.loaders.registry import read_graph
         from kitcomp.loaders.scene.owl import read_owl_scene
 
