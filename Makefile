@@ -13,8 +13,15 @@ $(STAMP): pyproject.toml
 
 install: $(STAMP)
 
+JAVA_HINT := the ENHSP planner needs Java 17 or newer on the PATH (e.g. apt-get install openjdk-17-jre-headless)
+
+# The major version of `java -version`: "17.0.9" -> 17, "1.8.0_392" -> 8, "21-ea" -> 21.
 check-java:
-	@command -v java >/dev/null 2>&1 || { echo "kitcomp: java not found; the ENHSP planner needs Java 17+ (e.g. apt-get install openjdk-17-jre-headless)"; exit 2; }
+	@command -v java >/dev/null 2>&1 || { echo "kitcomp: java not found: $(JAVA_HINT)"; exit 2; }
+	@major=$$(java -version 2>&1 | awk -F'"' '/version "/ { n = split($$2, v, "."); \
+		m = (v[1] == "1" && n > 1) ? v[2] : v[1]; sub(/[^0-9].*/, "", m); print m; exit }'); \
+	if [ -z "$$major" ]; then echo "kitcomp: cannot tell the version of $$(command -v java): $(JAVA_HINT)"; exit 2; fi; \
+	if [ "$$major" -lt 17 ]; then echo "kitcomp: $$(command -v java) is Java $$major: $(JAVA_HINT)"; exit 2; fi
 
 PUT_B := put-part robot_1 part_b_1 kit_a2b2c1 work_table_1 part_b_tray
 
@@ -27,9 +34,11 @@ demo: install check-java
 		--action "$(PUT_B)" --phase post --explain --plot build/a2b2c1/failed.png; \
 		test $$? -eq 1  # the failed step is reported as such
 	$(BIN)/kitcomp commands build/a2b2c1/plan.txt --scene examples/a2b2c1/scenes/00-initial.json \
-		-o build/a2b2c1/program.xml | tail -1
+		-o build/a2b2c1/program.xml > build/a2b2c1/commands.txt
+	tail -1 build/a2b2c1/commands.txt
 
-test: install
+# check-java first: without Java 17 the planning tests would skip and the run look green.
+test: install check-java
 	$(BIN)/python -m pytest
 
 lint: install
