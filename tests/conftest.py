@@ -37,3 +37,21 @@ def example_copy(tmp_path: Path) -> Path:
 def runner() -> CliRunner:
     """A click runner that keeps stderr apart from stdout."""
     return CliRunner()
+
+
+def _java_missing() -> str | None:
+    """Why ENHSP cannot run here (no java, or older than 17), as the planner says it; or None."""
+    from kitcomp.errors import PlanningError
+    from kitcomp.planning.enhsp import check_java
+
+    try:
+        check_java()
+    except PlanningError as e:
+        return f"ENHSP cannot run here: {e.message()}"
+    return None
+
+
+#: The one test of whether the planner can run: the same as the planner's own (Java 17+), so a
+#: test skips exactly where `make check-java` fails.
+JAVA_MISSING = _java_missing()
+needs_java = pytest.mark.skipif(JAVA_MISSING is not None, reason=JAVA_MISSING or "")

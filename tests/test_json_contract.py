@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import shutil
 from pathlib import Path
 from typing import Any
 
@@ -14,13 +13,13 @@ from referencing import Registry, Resource
 
 from kitcomp.cli import main
 
-from .conftest import EXAMPLE, ROOT
+from .conftest import EXAMPLE, JAVA_MISSING, ROOT
 
 SCHEMAS = ROOT / "schemas"
 SCENES = EXAMPLE / "scenes"
 RUN = EXAMPLE / "runs" / "part-dropped"
 PUT_B = "put-part robot_1 part_b_1 kit_a2b2c1 work_table_1 part_b_tray"
-JAVA = shutil.which("java") is not None
+JAVA = JAVA_MISSING is None
 
 
 def _registry() -> Registry:

@@ -14,11 +14,9 @@ from kitcomp.cli import main
 from kitcomp.model import Compiled
 from kitcomp.model.plan import PlanResult
 
-from .conftest import EXAMPLE
+from .conftest import EXAMPLE, needs_java
 
 RUN = EXAMPLE / "runs" / "part-dropped"
-needs_java = pytest.mark.skipif(shutil.which("java") is None,
-                                reason="re-planning runs ENHSP, which needs Java 17+")
 
 
 def _monitor(runner: CliRunner, scenes: Path, out: Path, *extra: str):

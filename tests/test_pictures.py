@@ -4,11 +4,9 @@ and the monitor's self-contained report page."""
 from __future__ import annotations
 
 import json
-import shutil
 from html.parser import HTMLParser
 from pathlib import Path
 
-import pytest
 from click.testing import CliRunner
 
 from kitcomp.cli import main
@@ -19,7 +17,7 @@ from kitcomp.perception.checks import action_literals, run_checks
 from kitcomp.perception.evaluate import Evaluator
 from kitcomp.perception.plot import VIEWS, _patch, caption, scene_png
 
-from .conftest import EXAMPLE
+from .conftest import EXAMPLE, needs_java
 
 SCENES = EXAMPLE / "scenes"
 RUN = EXAMPLE / "runs" / "part-dropped"
@@ -102,7 +100,7 @@ class _Page(HTMLParser):
             self.cells[-1][-1] += data
 
 
-@pytest.mark.skipif(shutil.which("java") is None, reason="re-planning needs Java")
+@needs_java
 def test_monitor_writes_a_self_contained_report_page(runner: CliRunner, tmp_path: Path) -> None:
     result = runner.invoke(main, ["monitor", str(EXAMPLE), "--scenes", str(RUN), "--plan",
                                   str(RUN / "plan.txt"), "--simulate", "-o", str(tmp_path)])

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import re
-import shutil
 from pathlib import Path
 
 import pytest
@@ -12,9 +11,7 @@ from click.testing import CliRunner
 
 from kitcomp.cli import main
 
-from .conftest import EXAMPLE
-
-needs_java = pytest.mark.skipif(shutil.which("java") is None, reason="ENHSP needs Java 17+")
+from .conftest import EXAMPLE, needs_java
 
 
 @needs_java

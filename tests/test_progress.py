@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
 
 import pytest
@@ -12,10 +11,9 @@ import kitcomp
 from kitcomp import planning
 from kitcomp.cli import main
 
-from .conftest import EXAMPLE
+from .conftest import EXAMPLE, needs_java
 
 SCENE = EXAMPLE / "scenes" / "00-initial.json"
-needs_java = pytest.mark.skipif(shutil.which("java") is None, reason="the planner needs Java")
 
 
 class Recorder:

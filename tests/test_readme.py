@@ -5,7 +5,6 @@ from __future__ import annotations
 import os
 import re
 import shlex
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -15,11 +14,11 @@ from click.testing import CliRunner
 
 from kitcomp.cli import main
 
-from .conftest import ROOT
+from .conftest import JAVA_MISSING, ROOT
 
 README = (ROOT / "README.md").read_text()
 FENCE = re.compile(r"^```(\w*)\n(.*?)^```\s*$", re.M | re.S)
-JAVA = shutil.which("java") is not None
+JAVA = JAVA_MISSING is None
 
 
 def _blocks(language: str) -> list[str]:

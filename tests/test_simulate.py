@@ -17,7 +17,7 @@ from kitcomp.perception.checks import action_literals, run_checks
 from kitcomp.perception.evaluate import Evaluator
 from kitcomp.planning.plans import read_plan, scene_objects
 
-from .conftest import EXAMPLE
+from .conftest import EXAMPLE, needs_java
 
 PLAN = Path(__file__).parent / "data" / "a2b2c1-plan.txt"
 
@@ -96,15 +96,12 @@ def test_simulate_starts_from_a_workstation_xml_file(tmp_path: Path) -> None:
         "000-initial.json", "001-attach-eff.json", "002-take-kit-tray.json"]
 
 
+@needs_java
 def test_a_planner_time_out_in_simulate_exits_4_and_writes_nothing(tmp_path: Path) -> None:
-    import shutil
-
     from click.testing import CliRunner
 
     from kitcomp.cli import main
 
-    if shutil.which("java") is None:
-        pytest.skip("the planner needs Java")
     out = tmp_path / "out"
     result = CliRunner().invoke(main, ["simulate", str(EXAMPLE), "--scene",
                                        str(EXAMPLE / "scenes" / "00-initial.json"),
