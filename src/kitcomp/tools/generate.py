@@ -74,7 +74,8 @@ def type_letters(count: int) -> list[str]:
 
 
 #: Most parts a generated cell holds: its init file stays well under the 512 MiB that kitcomp
-#: reads (10,000 parts make 32 MB), and generating it does not exhaust the machine.
+#: reads (10,000 parts make 29.5 MB in 20 kits, 34.5 MB in 200), and generating it does not
+#: exhaust the machine.
 MAX_PARTS = 100_000
 #: A cell name: it becomes part of IRIs, of the problem's name and of file contents.
 CELL_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_-]{0,99}")
