@@ -148,7 +148,7 @@ def abstraction(model: Compiled) -> Abstraction:
     lifted_domain = replace(
         domain, predicates=tuple(p for p in domain.predicates if p.name not in counted),
         functions=tuple(sorted(functions, key=lambda f: f.name)), actions=actions)
-    lifted_problem = _lifted_problem(model, lifted_domain, groups, token_of, counted,
+    lifted_problem = _lifted_problem(model, groups, token_of, counted,
                                      size if needs_size else None)
     return Abstraction(model, Compiled(lifted_domain, lifted_problem), groups, token_of,
                        counted, part_param)
@@ -184,7 +184,7 @@ def _lifted_action(a: Action, counted: dict[str, str], part_param: dict[str, int
                   tuple(sorted(set(effect), key=effect_key)), a.iri, a.comment)
 
 
-def _lifted_problem(model: Compiled, domain: Domain, groups: dict[str, tuple[str, ...]],
+def _lifted_problem(model: Compiled, groups: dict[str, tuple[str, ...]],
                     token_of: dict[str, str], counted: dict[str, str],
                     size: str | None) -> Problem:
     problem = model.problem
