@@ -51,6 +51,7 @@ bench: install check-java
 	$(BIN)/python -m benchmarks.perception
 	$(BIN)/python -m benchmarks.plan
 	$(BIN)/python -m benchmarks.scale
+	$(BIN)/python -m benchmarks.readme
 
 clean:
 	rm -rf build .pytest_cache .mypy_cache .ruff_cache
