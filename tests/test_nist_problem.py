@@ -142,6 +142,25 @@ def test_a_rule_file_kitcomp_cannot_read_names_its_line(tmp_path: Path) -> None:
     assert error.value.message() == f"{path}: line 4: an empty body: kit-exists(?k) :-"
 
 
+def test_a_rule_file_that_is_not_utf8_is_refused_not_damaged(tmp_path: Path) -> None:
+    from kitcomp.errors import LoadError
+    from kitcomp.loaders.nist.rules import read_rules
+
+    path = tmp_path / "my.rules"
+    path.write_bytes("# Pièce\npart-found-flag() = 1\n".encode("latin-1"))
+    with pytest.raises(LoadError) as error:
+        read_rules(path)
+    assert error.value.message() == f"{path}: not UTF-8 text (byte 4)"
+
+
+def test_a_rule_file_with_a_byte_order_mark_is_read(tmp_path: Path) -> None:
+    from kitcomp.loaders.nist.rules import read_rules
+
+    path = tmp_path / "my.rules"
+    path.write_bytes("part-found-flag() = 1\n".encode("utf-8-sig"))
+    assert len(read_rules(path)) == 1
+
+
 def test_a_goal_with_nothing_to_achieve_is_refused(tmp_path: Path) -> None:
     from kitcomp.loaders import load_cell_parts
     from kitcomp.perception.observe import problem_from_geometry
