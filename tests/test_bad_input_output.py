@@ -192,3 +192,20 @@ def test_example_appears_whole_or_not_at_all(tmp_path: Path,
     result = invoke(["example", "a2b2c1", "-o", out])
     refused(result, out, None, ("cannot write",))
     assert sorted(p.name for p in tmp_path.iterdir()) == []  # no cell, no staging folder
+
+
+def test_writing_never_changes_the_umask_other_threads_see(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The umask is the process's: setting it, even for a moment, would give a file another
+    thread creates then (the planner's read-back of the PDDL) the wrong mode."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+
+    def no_umask(new: int) -> int:
+        raise AssertionError("os.umask called while writing")
+
+    monkeypatch.setattr(fileio.os, "umask", no_umask)
+    fileio.write_texts(tmp_path, {"a.txt": "a", "b.bin": b"b"})
+    fileio.write_tree(tmp_path / "tree", {"c/d.txt": "d"})
+    for path in (tmp_path / "a.txt", tmp_path / "b.bin", tmp_path / "tree" / "c" / "d.txt"):
+        assert path.stat().st_mode & 0o777 == 0o666 & ~mask, path

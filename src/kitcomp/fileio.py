@@ -23,6 +23,18 @@ from kitcomp.errors import EmitError
 Content = str | bytes | Callable[[TextIO], None]
 
 
+def _read_umask() -> int:
+    """The process's umask. Reading it means setting it: done once, at import, never while
+    other threads (the planner's read-back of the PDDL) may be creating files."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+#: The mode new output files get, as any file the user's programs create would.
+_FILE_MODE = 0o666 & ~_read_umask()
+
+
 def ensure_folder(folder: Path) -> Path:
     """`folder`, created with its parents if need be; an existing file there is an error."""
     if folder.exists() and not folder.is_dir():
@@ -103,20 +115,16 @@ def _place_whole(target: Path, content: Content) -> None:
                 f.write(content)
             else:
                 content(f)
-    os.chmod(target, 0o666 & ~_umask())
+    os.chmod(target, _FILE_MODE)
 
 
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
 
 
 def _stage(folder: Path, name: str, content: Content) -> str:
     """`content` written whole to a new hidden file beside `name`; its path."""
     fd, tmp = tempfile.mkstemp(prefix=f".{name}.", suffix=".new", dir=folder)
     try:
-        os.fchmod(fd, 0o666 & ~_umask())
+        os.fchmod(fd, _FILE_MODE)
         if isinstance(content, bytes):
             with os.fdopen(fd, "wb") as f:
                 f.write(content)
