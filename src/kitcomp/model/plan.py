@@ -22,8 +22,6 @@ Status = Literal["solved", "unsolvable", "timeout", "error"]
 RunStatus = Literal["solved", "unsolvable", "timeout", "error", "goal-reached",
                     "goal-not-reached", "failed", "waiting"]
 STATUSES: tuple[Status, ...] = ("solved", "unsolvable", "timeout", "error")
-RUN_STATUSES: tuple[RunStatus, ...] = (*STATUSES, "goal-reached", "goal-not-reached", "failed",
-                                       "waiting")
 TIME_KEYS = ("compile", "plan", "validate")
 
 

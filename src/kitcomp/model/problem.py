@@ -37,10 +37,6 @@ class Problem:
         """The Kitting class of object `name`; KeyError if there is none."""
         return self._types[name]
 
-    def has_object(self, name: str) -> bool:
-        """Whether the problem has an object called `name`."""
-        return name in self._types
-
     def type_map(self) -> dict[str, str]:
         """Object name -> Kitting class, for every object (a new dict)."""
         return dict(self._types)

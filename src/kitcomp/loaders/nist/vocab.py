@@ -30,7 +30,6 @@ TO_DECIMAL = SOAP + "FunctionToDecimalBool"
 GROUP = SOAP + "PredicateGroupElement"
 GROUP_OR = SOAP + "PredicateGroupElementOR"
 RELATION = SOAP + "StateRelation"
-POSITIVE_RELATION = SOAP + "PositiveStateRelation"
 NEGATIVE_RELATION = SOAP + "NegativeStateRelation"
 
 #: The comparator of a FunctionBool, from the class above its own (FunctionToFunctionLess, ...).
