@@ -65,17 +65,12 @@ def load_cell_and_knowledge(
     goal: str | Path | None,
 ) -> tuple[Compiled, Knowledge]:
     """`load_cell`, and the ontologies' knowledge (spatial formulas, class tree) with it."""
-    init_path, goal_path = _instance_paths(cell, init, goal)
-    schema, domain = _read_ontologies(ontologies)
-    if schema.dialect == "nist":
+    knowledge, cell_read = load_cell_parts(cell, ontologies, init, goal)
+    if not isinstance(cell_read, Compiled):
         raise ModelError("in NIST's SOAP dialect the problem is derived from the init and goal "
                          "files' geometry: load with kitcomp.load or "
-                         "kitcomp.perception.observe.load_cell", str(init_path))
-    init_graph = read_graph(init_path, "i.")
-    goal_graph = read_graph(goal_path, "g.")
-    problem = read_problem(schema, domain, init_graph, goal_graph,
-                           _label([init_graph], DEFAULT_PROBLEM, None))
-    return Compiled(domain, problem), _knowledge(schema, domain)
+                         "kitcomp.perception.observe.load_cell", cell_read.init.source)
+    return cell_read, knowledge
 
 
 def load_cell_parts(
