@@ -3,11 +3,10 @@ the classes of its named individuals and the values of their properties, all by 
 
 from __future__ import annotations
 
-from kitcomp.loaders.graph import RDF_TYPE, Graph, Lit, is_blank, local_name
+from kitcomp.loaders.graph import OWL, RDF, RDF_TYPE, RDFS, Graph, Lit, is_blank, local_name
 from kitcomp.model.derivation import Instances
 
-_SKIPPED = ("http://www.w3.org/1999/02/22-rdf-syntax-ns#", "http://www.w3.org/2000/01/rdf-schema#",
-            "http://www.w3.org/2002/07/owl#")
+_SKIPPED = (RDF, RDFS, OWL)
 
 
 def read_instances(graph: Graph) -> Instances:
