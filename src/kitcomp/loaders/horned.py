@@ -57,7 +57,6 @@ def _message(text: str, data: bytes, syntax: str) -> str:
     return f"{where}not valid {_LABEL[syntax]}: {detail[:1].lower()}{detail[1:300]}"
 
 
-
 #: The OWL functional syntax grammar's rule names, as a modeller would say them.
 _RULES = {"OntologyDocument": "'Prefix(' or 'Ontology('", "OntologyAxiom": "an axiom",
           "EOI": "the end of the file", "IRI": "an IRI", "PrefixDeclaration": "'Prefix('",

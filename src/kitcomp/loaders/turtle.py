@@ -40,7 +40,6 @@ def _turtle_message(error: Exception, data: bytes) -> str:
     return f"{'line ' + line.group(1) + ': ' if line else ''}not valid Turtle: {message}"
 
 
-
 def _one_line(error: Exception) -> str:
     return " ".join(str(error).split())[:300]
 

@@ -69,7 +69,6 @@ class _Writer:
         parts = [self.names.functions.pddl(term.function), *map(self.arg, term.args)]
         return f"({' '.join(parts)})"
 
-
     def side(self, side: Numeric) -> str:
         return self.term(side) if isinstance(side, FunctionTerm) else _number(side)
 

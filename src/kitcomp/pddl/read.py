@@ -1,4 +1,4 @@
-"""PDDL text -> the typed model, through the `pddl` package (AI-Planning's parser).
+"""PDDL text -> the typed model, through the `pddl` package's parser.
 
 Reads the subset kitcomp writes and NIST's kitting files use: STRIPS with typing, negative
 preconditions and numeric fluents (comparisons of function terms and numbers; increase, decrease

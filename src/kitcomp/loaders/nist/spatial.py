@@ -140,10 +140,10 @@ class _Groups:
                 return str(i)
         if name == n.ANY_OBJECT or len(params) == 1:
             return f"*{name}"
-        tree = self.ind.schema
+        schema = self.ind.schema
         related = [str(i) for i, p in enumerate(params, start=1)
-                   if tree.is_subclass(cls, self.ind.kitting[p])
-                   or tree.is_subclass(self.ind.kitting[p], cls)]
+                   if schema.is_subclass(cls, self.ind.kitting[p])
+                   or schema.is_subclass(self.ind.kitting[p], cls)]
         return related[0] if len(related) == 1 else None
 
     def _renames(self, iri: str, params: tuple[str, ...]) -> dict[str, str]:

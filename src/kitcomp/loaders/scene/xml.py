@@ -160,7 +160,7 @@ class _SceneReader:
         self.lines: list[dict[str, int]] = []
         self.names: list[str] = []
 
-    # -- helpers
+    # -- element access
 
     @staticmethod
     def _child(element: Any, name: str) -> Any:
