@@ -9,6 +9,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from kitcomp.model.vocabulary import DECLARED_AS
+
 Vec3 = tuple[float, float, float]
 Row4 = tuple[float, float, float, float]
 #: A 4x4 homogeneous transform, row by row: object frame -> world frame.
@@ -22,8 +24,8 @@ DEFAULT_TOLERANCE = 0.005
 #: dimension, so that no object's two faces fall within one tolerance (a 0.34 mm washer).
 TOLERANCE_SHARE = 0.25
 #: Relations a file may declare an object to have with another (NIST's PoseLocationIn,
-#: PoseLocationOn, RelativeLocationIn, RelativeLocationOn).
-DECLARED_RELATIONS = ("In", "On")
+#: PoseLocationOn, RelativeLocationIn, RelativeLocationOn): those the vocabulary interprets.
+DECLARED_RELATIONS = tuple(DECLARED_AS)
 
 
 def _finite(values: tuple[float, ...]) -> bool:
