@@ -17,7 +17,7 @@ import kitcomp
 from kitcomp import emit_domain, emit_problem
 
 from .conftest import EXAMPLE, ONTOLOGIES
-from .refusals import invoke, nothing_in, refused, run
+from .refusals import invoke, line_of, nothing_in, refused, run
 from .test_syntaxes import _convert
 
 N = 20_000  # levels: 10,000 passed the parsers, 20,000 crashed them
@@ -234,21 +234,39 @@ def test_a_nul_in_the_declared_encoding_is_refused(tmp_path: Path) -> None:
                     "-o", tmp_path / "out"]), goal, "line 1", ("encoding",))
 
 
-@pytest.mark.parametrize("syntax", ["owlxml", "ofn"])
-def test_a_bad_literal_in_a_converted_syntax_names_its_individual_not_a_hidden_line(
-        syntax: str, tmp_path: Path) -> None:
-    """OWL/XML and OWL functional syntax are read through RDF/XML: the error names what the
-    user wrote (individual, property, value), never a line of the RDF/XML."""
+def _bad_literal_init(syntax: str, tmp_path: Path) -> Path:
+    """The example's init file with the value 'four' for an xsd:decimal, in `syntax`."""
     text = (EXAMPLE / "init.owl").read_text(encoding="utf-8")
     good = '<Literal datatypeIRI="http://www.w3.org/2001/XMLSchema#decimal">4</Literal>'
     assert good in text
     init = tmp_path / "init.owl"
     init.write_text(text.replace(good, good.replace(">4<", ">four<"), 1), encoding="utf-8")
-    if syntax == "ofn":
-        init = _convert(init, "ofn", tmp_path)
+    if syntax in ("ofn", "turtle", "rdfxml"):
+        init = _convert(init, syntax, tmp_path)
+    return init
+
+
+BAD_LITERAL = ("<https://kitcomp.org/examples/a2b2c1#init.quantity-partstray.part_a_tray>: ",
+               "hasFunction_Value value 'four' is not a valid xsd:decimal")
+
+
+@pytest.mark.parametrize("syntax", ["owlxml", "ofn", "turtle"])
+def test_a_bad_literal_in_a_converted_syntax_names_its_individual_not_a_hidden_line(
+        syntax: str, tmp_path: Path) -> None:
+    """OWL/XML, OWL functional syntax and Turtle are read through RDF/XML or N-Triples made
+    from them: the error names what the user wrote (individual, property, value), never a line
+    of the text they did not write."""
+    init = _bad_literal_init(syntax, tmp_path)
     out = tmp_path / "out"
     line = refused(invoke(["compile", "--init", init, "--goal", GOAL, "-o", out]), init, None,
-                   ("<https://kitcomp.org/examples/a2b2c1#init.quantity-partstray.part_a_tray>: ",
-                    "hasFunction_Value value 'four' is not a valid xsd:decimal"))
-    assert "line" not in line and "RDF/XML" not in line
+                   BAD_LITERAL)
+    assert "line" not in line and "RDF/XML" not in line and "N-Triples" not in line
+    nothing_in(out)
+
+
+def test_a_bad_literal_in_rdfxml_names_its_line_and_individual(tmp_path: Path) -> None:
+    init = _bad_literal_init("rdfxml", tmp_path)
+    out = tmp_path / "out"
+    refused(invoke(["compile", "--init", init, "--goal", GOAL, "-o", out]), init,
+            line_of(init, ">four<"), BAD_LITERAL)
     nothing_in(out)

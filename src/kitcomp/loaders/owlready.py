@@ -115,6 +115,9 @@ def _message(error: BaseException, syntax: str, data: bytes) -> str:
             prefix = _unbound_prefix(data, int(line.group(1)), int(line.group(3)))
         reason = ": " + xml_reason(reason) + (f" '{prefix}:'" if prefix else "")
     where = f"line {line.group(1)}: " if line else ""
+    literal = _bad_literal(error, data) if syntax == "rdfxml" else None
+    if literal is not None:
+        return f"{where}{literal}"
     return f"{where}not valid {_LABEL[syntax]}{reason}"
 
 
@@ -123,22 +126,31 @@ _LITERAL = re.compile(rb"<([\w.:-]+)\b[^>]*\brdf:datatype=\"([^\"]*)\"[^>]*>([^<
 _SUBJECT = re.compile(rb"rdf:about=\"([^\"]*)\"")
 
 
+def _bad_literal(error: BaseException, data: bytes) -> str | None:
+    """`<individual>: property value 'v' is not a valid xsd:type` when the parser stopped at a
+    literal it cannot convert to its datatype (None otherwise)."""
+    line = re.search(r"line (\d+)", _detail(error))
+    if line is None or not isinstance(error.__cause__ or error.__context__, ValueError):
+        return None
+    number = int(line.group(1))
+    lines = data.split(b"\n", number)
+    found = _LITERAL.search(lines[number - 1]) if len(lines) >= number else None
+    if found is None:
+        return None
+    subjects = _SUBJECT.findall(b"\n".join(lines[: number - 1]))
+    who = f"<{subjects[-1].decode(errors='replace')}>: " if subjects else ""
+    prop, datatype, value = (g.decode(errors="replace") for g in found.groups())
+    kind = datatype.rpartition("#")[2] or datatype
+    return (f"{who}{prop.rpartition(':')[2]} value {html.unescape(value)!r} is not a valid "
+            f"xsd:{kind}")
+
+
 def _converted_message(error: BaseException, data: bytes, written_as: str) -> str:
     """What is wrong in a file converted to RDF/XML, in terms of the file the user wrote: the
     literal that does not read as its datatype, and its individual, when that is the cause."""
-    line = re.search(r"line (\d+)", _detail(error))
-    if line is not None:
-        lines = data.split(b"\n", int(line.group(1)))
-        number = int(line.group(1))
-        found = _LITERAL.search(lines[number - 1]) if len(lines) >= number else None
-        if found is not None:
-            before = b"\n".join(lines[: number - 1])
-            subjects = _SUBJECT.findall(before)
-            who = f"<{subjects[-1].decode(errors='replace')}>: " if subjects else ""
-            prop, datatype, value = (g.decode(errors="replace") for g in found.groups())
-            kind = datatype.rpartition("#")[2] or datatype
-            return (f"{who}{prop.rpartition(':')[2]} value {html.unescape(value)!r} is not "
-                    f"a valid xsd:{kind}")
+    literal = _bad_literal(error, data)
+    if literal is not None:
+        return literal
     cause = error.__cause__ or error.__context__
     reason = re.sub(r":?\s*line \d+, column \d+$", "", _detail(cause)) if cause else ""
     return f"not valid {written_as}" + (f": {xml_reason(reason)}" if reason else "")

@@ -2,23 +2,58 @@
 
 from __future__ import annotations
 
+import logging
 import re
+from typing import Any
 
 from kitcomp.errors import LoadError
 from kitcomp.loaders.sniff import place
 
 
 def to_ntriples(data: bytes, source: str) -> bytes:
-    """The same triples as N-Triples text."""
+    """The same triples as N-Triples text; a literal that is not of its datatype is an error
+    naming its subject and property (rdflib would only log it, with a traceback)."""
     import rdflib
 
     graph = rdflib.Graph()
+    quiet = _Quiet()
+    term_log = logging.getLogger("rdflib.term")
+    term_log.addFilter(quiet)
     try:
         graph.parse(data=data, format="turtle")
     except Exception as e:  # rdflib raises many kinds (BadSyntax, ValueError, ...)
         raise LoadError(_turtle_message(e, data), source) from None
+    finally:
+        term_log.removeFilter(quiet)
+    if quiet.dropped:
+        _check_literals(graph, source)
     text = graph.serialize(format="nt", encoding="utf-8")
     return text if isinstance(text, bytes) else text.encode()
+
+
+class _Quiet(logging.Filter):
+    """Drops rdflib's log records of literals it cannot convert, counting them."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.dropped = 0
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        self.dropped += 1
+        return False
+
+
+def _check_literals(graph: Any, source: str) -> None:
+    """LoadError for the first (in sorted order) literal not of its datatype."""
+    from rdflib import Literal
+
+    bad = sorted((str(s), str(p), str(o), str(o.datatype)) for s, p, o in graph
+                 if isinstance(o, Literal) and o.ill_typed)
+    if bad:
+        subject, prop, value, datatype = bad[0]
+        name = re.split(r"[#/]", prop)[-1] or prop
+        kind = re.split(r"[#/]", datatype)[-1] or datatype
+        raise LoadError(f"<{subject}>: {name} value {value!r} is not a valid xsd:{kind}", source)
 
 
 def _turtle_message(error: Exception, data: bytes) -> str:
