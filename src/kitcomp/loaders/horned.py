@@ -6,7 +6,7 @@ import re
 from typing import Literal
 
 from kitcomp.errors import LoadError, warn
-from kitcomp.loaders.sniff import expand_entities, place
+from kitcomp.loaders.sniff import expand_entities, place, utf8_text
 
 _HORNED: dict[str, Literal["ofn", "owx"]] = {"ofn": "ofn", "owlxml": "owx"}
 _LABEL = {"ofn": "OWL functional syntax", "owlxml": "OWL/XML"}
@@ -18,10 +18,7 @@ def to_rdfxml(data: bytes, syntax: str, source: str) -> bytes:
 
     if syntax == "owlxml":
         data = expand_entities(data)  # py-horned-owl reads no DTD
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as e:
-        raise LoadError(f"not UTF-8 text (byte {e.start})", source) from None
+    text = utf8_text(data, source)
     if syntax == "owlxml":
         malformed = _xml_error(data)  # py-horned-owl can loop forever on XML cut short
         if malformed:

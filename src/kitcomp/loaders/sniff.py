@@ -54,6 +54,14 @@ _UTF16 = ((b"\xff\xfe", "utf-16"), (b"\xfe\xff", "utf-16"), (b"<\x00", "utf-16-l
 _ENCODING_DECL = re.compile(rb"^(<\?xml[^>]*?\bencoding\s*=\s*)([\"'])[^\"']*\2")
 
 
+def utf8_text(data: bytes, where: str) -> str:
+    """`data` (from `read_text`) decoded; LoadError naming the first byte that is not UTF-8."""
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise LoadError(f"not UTF-8 text (byte {e.start})", where) from None
+
+
 def to_utf8(data: bytes, path: Path) -> bytes:
     """`data` as UTF-8: a UTF-8 byte-order mark is dropped; UTF-16 text (with a byte-order mark,
     or XML starting with `<` in UTF-16) is decoded, and so is XML whose declaration names

@@ -16,8 +16,8 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from kitcomp.errors import LoadError, ModelError
-from kitcomp.loaders.sniff import read_text
+from kitcomp.errors import ModelError
+from kitcomp.loaders.sniff import read_text, utf8_text
 from kitcomp.model.derivation import BodyAtom, Rule
 from kitcomp.model.soap import COMPARATORS
 
@@ -32,11 +32,7 @@ _ARG = re.compile(rf"^(\?{_NAME}|{_NAME}|-?\d+(\.\d+)?)$")
 
 def read_rules(path: Path) -> tuple[Rule, ...]:
     """The rules of a rules file; ModelError naming the file and line of a rule it cannot read."""
-    data = read_text(path, 1 << 20)
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as e:
-        raise LoadError(f"not UTF-8 text (byte {e.start})", str(path)) from None
+    text = utf8_text(read_text(path, 1 << 20), str(path))
     rules = []
     for number, line in _logical_lines(text):
         try:

@@ -18,7 +18,7 @@ from kitcomp.loaders.scene.json import (
     read_scene,
     scene_from_doc,
 )
-from kitcomp.loaders.sniff import read_text
+from kitcomp.loaders.sniff import read_text, utf8_text
 from kitcomp.model.scene import Scene
 
 __all__ = ["MAX_MESH_BYTES", "MAX_SCENE_BYTES", "parse_scene", "read_any_scene", "read_scene",
@@ -64,9 +64,5 @@ def read_any_scene(
 
         return read_owl_scene(read_graph(p), p, known_classes, max_mesh_bytes=max_mesh_bytes,
                               mesh_outside=mesh_outside)
-    try:
-        text = data.decode("utf-8-sig")
-    except UnicodeDecodeError as e:
-        raise LoadError(f"not UTF-8 text (byte {e.start})", str(p)) from None
-    return parse_scene(text, str(p), p.parent, known_classes, max_mesh_bytes=max_mesh_bytes,
-                       mesh_outside=mesh_outside), ()
+    return parse_scene(utf8_text(data, str(p)), str(p), p.parent, known_classes,
+                       max_mesh_bytes=max_mesh_bytes, mesh_outside=mesh_outside), ()

@@ -29,7 +29,7 @@ from numpy.typing import NDArray
 from kitcomp.errors import LoadError, ModelError
 from kitcomp.geometry.pose import GeometryError, Pose, matrix_to_tuple
 from kitcomp.geometry.shapes import Box, Cylinder, Mesh, Shape
-from kitcomp.loaders.sniff import read_bytes, read_text
+from kitcomp.loaders.sniff import read_bytes, read_text, utf8_text
 from kitcomp.model.scene import (
     DEFAULT_TOLERANCE,
     TOLERANCE_SHARE,
@@ -98,11 +98,7 @@ def read_scene(
     error.
     """
     p = Path(path)
-    data = read_text(p, max_bytes)
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as e:
-        raise LoadError(f"not UTF-8 text (byte {e.start})", str(p)) from None
+    text = utf8_text(read_text(p, max_bytes), str(p))
     return parse_scene(text, str(p), p.parent, known_classes, max_mesh_bytes=max_mesh_bytes,
                        mesh_outside=mesh_outside)
 
