@@ -11,7 +11,6 @@ from click.testing import CliRunner
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "examples" / "a2b2c1"
 ONTOLOGIES = ROOT / "ontologies"
-SHARED = ROOT.parent / "shared"
 
 
 @pytest.fixture(autouse=True)

@@ -14,13 +14,13 @@ from pathlib import Path
 
 import pytest
 
-from .conftest import EXAMPLE, ONTOLOGIES, ROOT
+from .conftest import EXAMPLE, ONTOLOGIES
 from .refusals import invoke, nothing_in, refused
 
 SCENE = EXAMPLE / "scenes" / "00-initial.json"
 RUN = EXAMPLE / "runs" / "part-dropped"
 PLAN = Path(__file__).parent / "data" / "a2b2c1-plan.txt"
-CRCL = ROOT.parent / "shared" / "crcl" / "CRCLProgramInstance.xsd"
+CRCL = Path(__file__).parent / "data" / "crcl" / "CRCLProgramInstance.xsd"  # NIST's CRCL schema
 
 
 @pytest.mark.parametrize(("argv", "line"), [
@@ -157,7 +157,6 @@ def test_a_schema_that_is_no_schema_is_refused() -> None:
             ("not an XML Schema",))
 
 
-@pytest.mark.skipif(not CRCL.is_file(), reason="NIST's CRCL schema is not beside the repository")
 def test_the_crcl_schema_still_validates(tmp_path: Path) -> None:
     result = invoke(["commands", PLAN, "--scene", SCENE, "--schema", CRCL,
                      "-o", tmp_path / "program.xml"])

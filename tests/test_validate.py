@@ -29,8 +29,7 @@ from kitcomp.tools.generate import spec_for, write_cell
 from tests.test_plan import JAVA_MISSING
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "a2b2c1"
-SHARED = next((p / "shared" for p in Path(__file__).resolve().parents
-               if (p / "shared" / "nist").is_dir()), Path("shared"))
+NIST = Path(__file__).resolve().parent / "data" / "nist"  # NIST's files, copied (README there)
 
 
 
@@ -251,10 +250,8 @@ def test_a_goal_read_back_is_sorted_and_each_condition_once(a2b2c1: Compiled) ->
 
 def test_reads_nist_numeric_domain() -> None:
     """NIST's hand-written numeric domain (`:fluents`, comments after type names) is read."""
-    domain = SHARED / "nist" / "domain-fluents.pddl"
-    problem = SHARED / "nist" / "problem-fluents-a2b2c1.pddl"
-    if not domain.is_file():
-        pytest.skip("NIST's files are not beside the repository")
+    domain = NIST / "domain-fluents.pddl"
+    problem = NIST / "problem-fluents-a2b2c1.pddl"
     d, p = domain.read_text(), problem.read_text()
     attach = ("attach-endeffector", ("robot_1", "tray_gripper", "tray_gripper_holder",
                                      "changing_station_1"))
