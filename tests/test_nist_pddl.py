@@ -74,11 +74,25 @@ def _spare_box_problem(tmp_path: Path) -> Path:
     return path
 
 
+def test_files_read_for_unified_planning_alone_are_read_by_kitcomp_when_needed(
+        tmp_path: Path) -> None:
+    """When unified-planning's validator refuses a problem, kitcomp's validates it: the files,
+    read for unified-planning only, are then read by kitcomp too."""
+    from kitcomp.planning.files import model_of, read_first
+
+    domain, problem = NIST / "domain-kitting.pddl", _spare_box_problem(tmp_path)
+    later = read_first(domain, problem, parse=False)
+    assert later.model is None
+    assert model_of(later) == read_first(domain, problem).model
+
+
 @needs_java
-def test_an_undefined_numeric_value_is_validated_by_kitcomp_instead(tmp_path: Path) -> None:
+@pytest.mark.parametrize("validator", ["both", "unified-planning"])
+def test_an_undefined_numeric_value_is_validated_by_kitcomp_instead(tmp_path: Path,
+                                                                    validator: str) -> None:
     problem = _spare_box_problem(tmp_path)
     code, out, err = _plan("--domain", str(NIST / "domain-kitting.pddl"), "--problem",
-                           str(problem), "--validator", "both", "--json")
+                           str(problem), "--validator", validator, "--json")
     assert code == 0, err
     doc = json.loads(out)
     assert (doc["status"], doc["validator"]) == ("solved", "kitcomp")

@@ -41,7 +41,13 @@ from kitcomp.planning.enhsp import (
     EngineConfig,
     check_java,
 )
-from kitcomp.planning.files import PddlFiles, read_first, texts_for_up, unsolvable_reason
+from kitcomp.planning.files import (
+    PddlFiles,
+    model_of,
+    read_first,
+    texts_for_up,
+    unsolvable_reason,
+)
 from kitcomp.planning.lifted import Abstraction, BindError, abstraction, bind
 from kitcomp.progress import Progress, silent
 
@@ -411,10 +417,12 @@ def plan_pddl(
 
 
 def _check_files(files: PddlFiles, raw: Sequence[RawStep], validator: Validator) -> str | None:
-    """kitcomp's verdict on the plan, None when it is valid or kitcomp's validator is not used."""
-    if validator == "unified-planning" or files.model is None:
+    """kitcomp's verdict on the plan, None when it is valid or kitcomp's validator is not used
+    (when unified-planning's validator was asked for and refused the problem, kitcomp's reads
+    the files now)."""
+    if validator == "unified-planning":
         return None
-    return own_validator.check(files.model, raw)
+    return own_validator.check(model_of(files), raw)
 
 
 def _check_validator(validator: str | None) -> Validator:

@@ -63,15 +63,21 @@ def texts_for_up(files: PddlFiles) -> tuple[str, str]:
     return kept, files.texts[1]
 
 
+def model_of(files: PddlFiles) -> Compiled:
+    """kitcomp's reading of the files (read now when `read_first` was not asked to): LoadError
+    naming the file, line and column when kitcomp's reader cannot read them."""
+    if files.model is not None:
+        return files.model
+    from kitcomp.pddl.read import read_pddl
+
+    return read_pddl(*files.texts, domain_where=str(files.domain),
+                     problem_where=str(files.problem))
+
+
 def unsolvable_reason(files: PddlFiles) -> str:
     """'' or the facts an action or the goal needs that no action adds and the init lacks."""
-    model = files.model
-    if model is None:
-        from kitcomp.pddl.read import read_pddl
-
-        try:
-            model = read_pddl(*files.texts, domain_where=str(files.domain),
-                              problem_where=str(files.problem))
-        except KitcompError:  # files kitcomp's reader does not read: nothing more to say
-            return ""
+    try:
+        model = model_of(files)
+    except KitcompError:  # files kitcomp's reader does not read: nothing more to say
+        return ""
     return reason(model)
