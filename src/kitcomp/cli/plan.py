@@ -24,10 +24,15 @@ from kitcomp.cli.common import (
     split_paths,
 )
 from kitcomp.cli.feedback import progress_shown, say
+from kitcomp.cli.render import why_json, why_lines
 from kitcomp.errors import KitcompError
 
 if TYPE_CHECKING:
-    from kitcomp.model.plan import PlanResult
+    from collections.abc import Sequence
+
+    from kitcomp.model.plan import PlanResult, PlanStep
+    from kitcomp.model.problem import Compiled
+    from kitcomp.planning.justify import Link
 
 
 @click.command("plan")
@@ -63,6 +68,9 @@ if TYPE_CHECKING:
                    "here (and the lifted-domain.pddl and lifted-problem.pddl planned on); "
                    "otherwise an earlier plan there is left alone.")
 @EXPLAIN_INIT_OPTION
+@click.option("--explain-steps", is_flag=True,
+              help="After the plan, say why each step is there: what it makes hold, and for "
+                   "which later steps or the goal (steps that give nothing are named).")
 @TRUST_OPTION
 @JSON_OPTION
 @reported
@@ -70,8 +78,8 @@ def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
                  domain_file: Path | None, problem_file: Path | None, planner: str,
                  configuration: str | None, formulation: str, strategy: str,
                  validator: str | None,
-                 timeout: float | None, out: Path | None, explain_init: bool, trust: str,
-                 as_json: bool) -> None:
+                 timeout: float | None, out: Path | None, explain_init: bool,
+                 explain_steps: bool, trust: str, as_json: bool) -> None:
     """Compile and plan: print a validated plan of high-level actions (seed Figure 3).
 
     Exit status: 0 solved (the plan was validated), 1 proven unsolvable, 2 bad input,
@@ -117,16 +125,26 @@ def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
         result = replace(result, times=times)
     if out is not None and result.solved:
         _write_plan(out, result, model, formulation)
+    why = _why(model, result) if explain_steps and model is not None else None
     if as_json:
-        echo_json(result.to_json())
+        echo_json(result.to_json() | ({"why": why_json(*why)} if why else {}))
     else:
         click.echo(result.text(), nl=False)
+        for line in why_lines(*why) if why else ():
+            click.echo(line)
     say(_plan_summary(result))
     sys.exit(PLAN_EXIT[result.status])
 
 
 #: Options that shape compiling or planning a cell: --domain and --problem have no use for them.
-CELL_ONLY = ("formulation", "strategy", "explain_init", "trust")
+CELL_ONLY = ("formulation", "strategy", "explain_init", "explain_steps", "trust")
+
+
+def _why(model: Compiled, result: PlanResult) -> tuple[Sequence[PlanStep], Sequence[Link]]:
+    """The solved plan's steps and their causal links (kitcomp.planning.justify)."""
+    from kitcomp.planning.justify import links
+
+    return result.steps, links(model, result.steps) if result.solved else ()
 
 
 def _refuse_cell_options(ctx: click.Context) -> None:

@@ -8,7 +8,9 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:
     from kitcomp.execution.fmea import Diagnosis
     from kitcomp.execution.records import Report
+    from kitcomp.model.plan import PlanStep
     from kitcomp.perception.checks import Check
+    from kitcomp.planning.justify import Link
 
 
 def literal(predicate: str, args: Sequence[str], expected: bool = True) -> str:
@@ -93,3 +95,36 @@ def report_table(report: Report) -> str:
     for g in report.goal:
         lines.append(f"  {'ok ' if g['holds'] else 'NO '} {g['condition']}")
     return "\n".join(lines) + "\n"
+
+
+def _given(steps: Sequence[PlanStep], found: Sequence[Link]
+           ) -> list[tuple[int, PlanStep, list[tuple[str, list[int]]]]]:
+    from kitcomp.planning.justify import gives
+
+    per = gives(found)
+    return [(n, step, per.get(n, [])) for n, step in enumerate(steps, start=1)]
+
+
+def _for(takers: list[int]) -> str:
+    return ", ".join("the goal" if t == 0 else str(t) for t in takers)
+
+
+def why_lines(steps: Sequence[PlanStep], found: Sequence[Link]) -> Iterator[str]:
+    """Why each step is there, as PDDL comment lines (the output stays a plan kitcomp reads):
+    `; 3 put-kit-tray: (robot-empty robot_1) for 5, 7`."""
+    if not steps:
+        return
+    yield "; why each step: what it makes hold, and for which later steps (or the goal)"
+    for n, step, given in _given(steps, found):
+        said = "; ".join(f"{c} for {_for(t)}" for c, t in given) if given else \
+            "nothing a later step or the goal needs"
+        yield f"; {n} {step.action}: {said}"
+
+
+def why_json(steps: Sequence[PlanStep], found: Sequence[Link]) -> list[dict[str, Any]]:
+    """`[{"step": 1, "action": ..., "gives": [{"condition": ..., "for": [2, "goal"]}]}]`."""
+    return [{"step": n, "action": step.action,
+             "gives": [{"condition": c, "for": ["goal" if t == 0 else t for t in takers]}
+                       for c, takers in given]}
+            for n, step, given in _given(steps, found)]
+

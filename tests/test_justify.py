@@ -1,0 +1,79 @@
+"""Why each step is there: the causal links of a plan, and steps that do no work."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from kitcomp.cli import main
+from kitcomp.errors import PlanningError
+from kitcomp.loaders import load_cell_and_knowledge
+from kitcomp.model import Compiled, PlanStep
+from kitcomp.planning.justify import GOAL, Link, idle_steps, links
+from kitcomp.planning.plans import read_cell_plan
+
+from .conftest import EXAMPLE, needs_java
+from .test_json_contract import validate
+
+PLAN = Path(__file__).parent / "data" / "a2b2c1-plan.txt"
+
+
+@pytest.fixture(scope="module")
+def cell() -> tuple[Compiled, tuple[PlanStep, ...]]:
+    model, _ = load_cell_and_knowledge(EXAMPLE, [], None, None)
+    return model, tuple(read_cell_plan(PLAN, model))
+
+
+def test_every_step_of_the_seed_plan_works_for_a_later_step_or_the_goal(
+        cell: tuple[Compiled, tuple[PlanStep, ...]]) -> None:
+    model, steps = cell
+    found = links(model, steps)
+    assert idle_steps(found, len(steps)) == ()
+    first = steps[0]  # attach-eff robot_1 tray_gripper tray_gripper_holder
+    assert Link(1, f"(robot-with-endeffector robot_1 {first.args[1]})", 2) in found
+    goal = [link for link in found if link.taker == GOAL]
+    assert len({link.condition for link in goal}) == len(model.problem.goal)
+    assert all(link.giver < link.taker for link in found if link.taker != GOAL)
+
+
+def test_a_step_that_gives_nothing_is_found(
+        cell: tuple[Compiled, tuple[PlanStep, ...]]) -> None:
+    model, steps = cell
+    last = steps[-1]  # put-kit: the tray gripper is still on the robot
+    holder = next(s.args[2] for s in steps if s.action == "attach-eff"
+                  and s.args[1] == "tray_gripper")
+    extra = PlanStep("remove-eff", ("robot_1", "tray_gripper", holder))
+    found = links(model, (*steps, extra))
+    assert idle_steps(found, len(steps) + 1) == (len(steps) + 1,)
+    assert last.action == "put-kit"
+
+
+def test_an_unknown_action_is_refused(cell: tuple[Compiled, tuple[PlanStep, ...]]) -> None:
+    model, _ = cell
+    with pytest.raises(PlanningError, match="step 1: no action 'fly'"):
+        links(model, (PlanStep("fly", ("robot_1",)),))
+
+
+@needs_java
+def test_plan_explains_its_steps_and_stays_a_plan(tmp_path: Path) -> None:
+    runner = CliRunner()
+    result = runner.invoke(main, ["plan", str(EXAMPLE), "--explain-steps"])
+    assert result.exit_code == 0, result.stderr
+    lines = result.stdout.splitlines()
+    why = [line for line in lines if line.startswith(";")]
+    steps = [line for line in lines if not line.startswith(";")]
+    assert len(why) == len(steps) + 1
+    assert why[-1].startswith(f"; {len(steps)} put-kit: (kit-location-lbwk ")
+    assert why[-1].endswith("for the goal")
+    plan = tmp_path / "plan.txt"
+    plan.write_text(result.stdout, encoding="utf-8")
+    model, _ = load_cell_and_knowledge(EXAMPLE, [], None, None)
+    assert len(read_cell_plan(plan, model)) == len(steps)
+    doc = json.loads(runner.invoke(main, ["plan", str(EXAMPLE), "--explain-steps",
+                                          "--json"]).stdout)
+    validate(doc, "plan")
+    assert [w["step"] for w in doc["why"]] == list(range(1, len(steps) + 1))
+    assert doc["why"][-1]["gives"][0]["for"] == ["goal"]
