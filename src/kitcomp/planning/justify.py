@@ -17,7 +17,15 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from kitcomp.errors import PlanningError
-from kitcomp.model import Compiled, Condition, FunctionTerm, Literal, PlanStep
+from kitcomp.model import (
+    Action,
+    Compiled,
+    Condition,
+    FunctionTerm,
+    Literal,
+    NumericEffect,
+    PlanStep,
+)
 from kitcomp.model.state import Binding, State, apply, ground_atom, ground_term
 
 #: The consumer of a goal condition.
@@ -53,6 +61,20 @@ def _givers(c: Condition, binding: Binding | None, atoms: dict[object, int],
     return found or {0}
 
 
+def _follow(state: State, action: Action, binding: Binding, number: int,
+            atoms: dict[object, int], terms: dict[object, int]) -> None:
+    """Apply the step to `state`, marking step `number` as the giver of each atom and term it
+    changes (only its own effects are looked at: a plan of 30,000 steps stays linear)."""
+    touched = [ground_atom(e.atom, binding) for e in action.effect if isinstance(e, Literal)]
+    was = {a: a in state.atoms for a in touched}
+    counted = [ground_term(e.term, binding) for e in action.effect
+               if isinstance(e, NumericEffect)]
+    old = {t: state.values.get(t) for t in counted}
+    apply(state, action, binding)
+    atoms.update((a, number) for a in touched if (a in state.atoms) != was[a])
+    terms.update((t, number) for t in counted if state.values.get(t) != old[t])
+
+
 def links(model: Compiled, steps: Sequence[PlanStep]) -> tuple[Link, ...]:
     """The causal links of `steps` (a plan valid for `model`), sorted; links from the init are
     left out. PlanningError when a step names an unknown action or has the wrong arity."""
@@ -72,13 +94,7 @@ def links(model: Compiled, steps: Sequence[PlanStep]) -> tuple[Link, ...]:
         for c in action.precondition:
             found |= {Link(g, _text(c, binding), number)
                       for g in _givers(c, binding, atoms, terms) if g}
-        before = state.copy()
-        apply(state, action, binding)
-        for atom in before.atoms ^ state.atoms:
-            atoms[atom] = number
-        for term in set(before.values) | set(state.values):
-            if before.values.get(term) != state.values.get(term):
-                terms[term] = number
+        _follow(state, action, binding, number, atoms, terms)
     for c in model.problem.goal:
         found |= {Link(g, _text(c, None), GOAL) for g in _givers(c, None, atoms, terms) if g}
     return tuple(sorted(found))
