@@ -77,3 +77,18 @@ def test_plan_explains_its_steps_and_stays_a_plan(tmp_path: Path) -> None:
     validate(doc, "plan")
     assert [w["step"] for w in doc["why"]] == list(range(1, len(steps) + 1))
     assert doc["why"][-1]["gives"][0]["for"] == ["goal"]
+
+
+@needs_java
+def test_pddl_files_given_by_the_user_are_explained_too(tmp_path: Path) -> None:
+    runner = CliRunner()
+    assert runner.invoke(main, ["compile", str(EXAMPLE), "-o", str(tmp_path)]).exit_code == 0
+    result = runner.invoke(main, ["plan", "--domain", str(tmp_path / "domain.pddl"),
+                                  "--problem", str(tmp_path / "problem.pddl"),
+                                  "--explain-steps"])
+    assert result.exit_code == 0, result.stderr
+    lines = result.stdout.splitlines()
+    steps = [line for line in lines if not line.startswith(";")]
+    why = [line for line in lines if line.startswith("; ") and line[2].isdigit()]
+    assert len(why) == len(steps) > 0
+    assert "nothing a later step" not in result.stdout

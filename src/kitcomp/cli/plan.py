@@ -98,6 +98,7 @@ def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
         if paths or init or goal:
             raise KitcompError("give either ontology files / a cell, or --domain and --problem")
         _refuse_cell_options(click.get_current_context())
+        read = _pddl_model(domain_file, problem_file) if explain_steps else None
         with progress_shown() as progress:
             progress("planning", None, None)
             result = planning.plan_pddl(domain_file, problem_file, planner, configuration,
@@ -125,7 +126,9 @@ def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
         result = replace(result, times=times)
     if out is not None and result.solved:
         _write_plan(out, result, model, formulation)
-    why = _why(model, result) if explain_steps and model is not None else None
+    if domain_file is None:
+        read = model
+    why = _why(read, result) if explain_steps and read is not None else None
     if as_json:
         echo_json(result.to_json() | ({"why": why_json(*why)} if why else {}))
     else:
@@ -137,7 +140,15 @@ def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
 
 
 #: Options that shape compiling or planning a cell: --domain and --problem have no use for them.
-CELL_ONLY = ("formulation", "strategy", "explain_init", "explain_steps", "trust")
+CELL_ONLY = ("formulation", "strategy", "explain_init", "trust")
+
+
+def _pddl_model(domain: Path, problem: Path) -> Compiled:
+    """kitcomp's reading of PDDL files, for --explain-steps (read before planning: files it
+    cannot read are refused before the planner runs)."""
+    from kitcomp.planning.files import model_of, read_first
+
+    return model_of(read_first(domain, problem))
 
 
 def _why(model: Compiled, result: PlanResult) -> tuple[Sequence[PlanStep], Sequence[Link]]:
