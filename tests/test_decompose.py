@@ -17,7 +17,7 @@ from kitcomp.planning import plan
 from kitcomp.planning.decompose import split_goal
 from kitcomp.planning.lifted import abstraction
 from kitcomp.tools.generate import spec_for, write_cell
-from tests.test_plan import JAVA_MISSING
+from tests.conftest import JAVA_MISSING
 
 needs_java = pytest.mark.skipif(JAVA_MISSING is not None, reason=JAVA_MISSING or "")
 KITS = ("kit_a1b1c1_1", "kit_a1b1c1_2", "kit_a1b1c1_3")

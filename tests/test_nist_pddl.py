@@ -16,8 +16,7 @@ from kitcomp.errors import KitcompWarning
 from kitcomp.model import KittingObject
 from kitcomp.pddl.requirements import drop_unused_requirements
 
-from .conftest import ROOT
-from .test_plan import needs_java
+from .conftest import ROOT, needs_java
 
 NIST = ROOT / "tests" / "data" / "nist"
 SOAP = [NIST / "soapClasses.owl", NIST / "soapInstances.owl",

@@ -16,8 +16,7 @@ from kitcomp.model import Atom, Comparison, Compiled, FunctionTerm, Literal
 from kitcomp.model.derivation import Origin
 from kitcomp.perception.observe import load_cell
 
-from .conftest import ROOT
-from .test_plan import needs_java
+from .conftest import ROOT, needs_java
 
 NIST = ROOT / "tests" / "data" / "nist"
 SOAP = [NIST / "soapClasses.owl", NIST / "soapInstances.owl",

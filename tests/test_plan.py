@@ -18,19 +18,11 @@ from kitcomp.planning import ENHSP_DEFAULT, ENHSP_PRESETS, check_java, plan, pla
 from kitcomp.planning.enhsp import read_verdict
 from kitcomp.tools.generate import spec_for, write_cell
 
+from .conftest import JAVA_MISSING, needs_java
+
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "a2b2c1"
 
 
-def _java_reason() -> str | None:
-    try:
-        check_java()
-    except PlanningError as e:
-        return f"ENHSP cannot run here: {e.message()}"
-    return None
-
-
-JAVA_MISSING = _java_reason()
-needs_java = pytest.mark.skipif(JAVA_MISSING is not None, reason=JAVA_MISSING or "")
 
 FIGURE_3_KINDS = {"attach-eff", "take-kit-tray", "put-kit-tray", "create-kit", "remove-eff",
                   "look-for-part", "take-part", "put-part", "take-kit", "put-kit"}

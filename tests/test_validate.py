@@ -26,7 +26,7 @@ from kitcomp.pddl.read import read_pddl
 from kitcomp.planning import engine, plan
 from kitcomp.planning.validate import check, check_pddl, validate
 from kitcomp.tools.generate import spec_for, write_cell
-from tests.test_plan import JAVA_MISSING
+from tests.conftest import JAVA_MISSING
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "a2b2c1"
 NIST = Path(__file__).resolve().parent / "data" / "nist"  # NIST's files, copied (README there)
