@@ -43,13 +43,8 @@ def read_first(domain: Path, problem: Path, parse: bool = True) -> PddlFiles:
             texts.append(data.decode("utf-8"))
         except UnicodeDecodeError as e:
             raise PlanningError(f"not UTF-8 text (byte {e.start})", str(path)) from None
-    model = None
-    if parse:
-        from kitcomp.pddl.read import read_pddl
-
-        model = read_pddl(texts[0], texts[1], domain_where=str(domain),
-                          problem_where=str(problem))
-    return PddlFiles(domain, problem, (texts[0], texts[1]), model)
+    files = PddlFiles(domain, problem, (texts[0], texts[1]), None)
+    return PddlFiles(domain, problem, files.texts, model_of(files)) if parse else files
 
 
 def texts_for_up(files: PddlFiles) -> tuple[str, str]:
