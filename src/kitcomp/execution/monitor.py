@@ -20,7 +20,7 @@ from kitcomp.execution.fmea import diagnose
 from kitcomp.execution.records import SNAPSHOT, TWIN, PhaseRecord, Report, StepRecord
 from kitcomp.execution.store import Checkpoint, Store
 from kitcomp.execution.twin import twin_for
-from kitcomp.model import Comparison, Compiled, Domain, FunctionTerm, Numeric
+from kitcomp.model import Comparison, Compiled, Domain
 from kitcomp.model.knowledge import Knowledge
 from kitcomp.model.plan import PlanResult, PlanStep
 from kitcomp.model.scene import Scene
@@ -184,8 +184,7 @@ class Monitor:
             if isinstance(g, Comparison):
                 holds = comparison_holds(state, g)
                 left, right = side_value(state, g.left), side_value(state, g.right)
-                text = (f"({g.comparator} {_side(g.left)} {_side(g.right)}): "
-                        f"{_value(left)} {g.comparator} {_value(right)}")
+                text = f"{g.text()}: {_value(left)} {g.comparator} {_value(right)}"
             else:
                 seen = ev.holds(g.atom.predicate, g.atom.args) if all(
                     a in ev.names for a in g.atom.args) else None
@@ -200,12 +199,6 @@ class Monitor:
                                "the plan was carried out; the goal does not hold")
         self._checkpoint([], 0, state, -1, None)
         return self.report
-
-
-def _side(side: Numeric) -> str:
-    if isinstance(side, FunctionTerm):
-        return side.text()
-    return f"{side:g}"
 
 
 def _value(value: float | None) -> str:

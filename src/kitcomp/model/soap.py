@@ -59,6 +59,10 @@ class Literal:
     atom: Atom
     positive: bool = True
 
+    def text(self) -> str:
+        """`(p a b)` or `(not (p a b))`, as messages show it."""
+        return self.atom.text() if self.positive else f"(not {self.atom.text()})"
+
 
 @dataclass(frozen=True, order=True)
 class FunctionTerm:
@@ -108,6 +112,12 @@ class Comparison:
     def terms(self) -> tuple[FunctionTerm, ...]:
         """The function terms among its two sides."""
         return tuple(s for s in (self.left, self.right) if isinstance(s, FunctionTerm))
+
+    def text(self) -> str:
+        """`(< (quantity-kit kit_1 tray_a) 4)`, as messages show it."""
+        sides = [s.text() if isinstance(s, FunctionTerm) else f"{s:g}"
+                 for s in (self.left, self.right)]
+        return f"({self.comparator} {sides[0]} {sides[1]})"
 
 
 @dataclass(frozen=True, order=True)

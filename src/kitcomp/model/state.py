@@ -14,6 +14,7 @@ from kitcomp.model.soap import (
     Action,
     Atom,
     Comparison,
+    Condition,
     FunctionTerm,
     Literal,
     Numeric,
@@ -59,6 +60,15 @@ def ground_atom(atom: Atom, binding: Binding) -> Atom:
 def ground_term(term: FunctionTerm, binding: Binding) -> FunctionTerm:
     """`term` with its variables replaced by the objects they are bound to."""
     return FunctionTerm(term.function, tuple(binding[a] for a in term.args))
+
+
+def ground_condition(c: Condition, binding: Binding) -> Condition:
+    """`c` with its variables replaced by the objects they are bound to."""
+    if isinstance(c, Literal):
+        return Literal(ground_atom(c.atom, binding), c.positive)
+    sides = [ground_term(s, binding) if isinstance(s, FunctionTerm) else s
+             for s in (c.left, c.right)]
+    return Comparison(c.comparator, sides[0], sides[1])
 
 
 def compare(comparator: str, left: float, right: float) -> bool:

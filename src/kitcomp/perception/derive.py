@@ -111,16 +111,13 @@ class Rules:
                 item: Literal | Comparison = Comparison(
                     rule.comparator, FunctionTerm(rule.head, left),
                     FunctionTerm(rule.right, right))
-                text = (f"({rule.comparator} {FunctionTerm(rule.head, left).text()} "
-                        f"{FunctionTerm(rule.right, right).text()})")
             else:
                 if not self._typed(left, self.domain.predicate(rule.head).params):
                     continue
                 item = Literal(Atom(rule.head, left))
-                text = item.atom.text()
             if item not in out.goal:
                 out.goal.add(item)
-                out.origins.append(Origin(f"goal {text}", self._said(rule, b)))
+                out.origins.append(Origin(f"goal {item.text()}", self._said(rule, b)))
 
     # ------------------------------------------------------------------ solving
     def solve(self, body: tuple[BodyAtom, ...], binding: Binding) -> Iterator[Binding]:

@@ -21,12 +21,18 @@ from kitcomp.model import (
     Action,
     Compiled,
     Condition,
-    FunctionTerm,
     Literal,
     NumericEffect,
     PlanStep,
 )
-from kitcomp.model.state import Binding, State, apply, ground_atom, ground_term
+from kitcomp.model.state import (
+    Binding,
+    State,
+    apply,
+    ground_atom,
+    ground_condition,
+    ground_term,
+)
 
 #: The consumer of a goal condition.
 GOAL = 0
@@ -41,24 +47,11 @@ class Link:
     taker: int
 
 
-def _text(c: Condition, binding: Binding | None) -> str:
+def _givers(c: Condition, atoms: dict[object, int], terms: dict[object, int]) -> set[int]:
+    """The steps that last made the ground condition `c` what it is (0: the init)."""
     if isinstance(c, Literal):
-        atom = ground_atom(c.atom, binding) if binding is not None else c.atom
-        return atom.text() if c.positive else f"(not {atom.text()})"
-    sides = [(ground_term(s, binding) if binding is not None else s).text()
-             if isinstance(s, FunctionTerm) else f"{s:g}" for s in (c.left, c.right)]
-    return f"({c.comparator} {sides[0]} {sides[1]})"
-
-
-def _givers(c: Condition, binding: Binding | None, atoms: dict[object, int],
-            terms: dict[object, int]) -> set[int]:
-    """The steps that last made `c` what it is (0: the init)."""
-    if isinstance(c, Literal):
-        atom = ground_atom(c.atom, binding) if binding is not None else c.atom
-        return {atoms.get(atom, 0)}
-    found = {terms.get(ground_term(s, binding) if binding is not None else s, 0)
-             for s in (c.left, c.right) if isinstance(s, FunctionTerm)}
-    return found or {0}
+        return {atoms.get(c.atom, 0)}
+    return {terms.get(t, 0) for t in c.terms()} or {0}
 
 
 def _follow(state: State, action: Action, binding: Binding, number: int,
@@ -91,12 +84,11 @@ def links(model: Compiled, steps: Sequence[PlanStep]) -> tuple[Link, ...]:
             raise PlanningError(f"step {number}: {step.action} takes {len(action.parameters)} "
                                 f"arguments, not {len(step.args)}")
         binding = dict(zip((p.name for p in action.parameters), step.args, strict=True))
-        for c in action.precondition:
-            found |= {Link(g, _text(c, binding), number)
-                      for g in _givers(c, binding, atoms, terms) if g}
+        for c in (ground_condition(c, binding) for c in action.precondition):
+            found |= {Link(g, c.text(), number) for g in _givers(c, atoms, terms) if g}
         _follow(state, action, binding, number, atoms, terms)
     for c in model.problem.goal:
-        found |= {Link(g, _text(c, None), GOAL) for g in _givers(c, None, atoms, terms) if g}
+        found |= {Link(g, c.text(), GOAL) for g in _givers(c, atoms, terms) if g}
     return tuple(sorted(found))
 
 
