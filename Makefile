@@ -3,7 +3,7 @@ PYTHON ?= python3
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: install demo test lint bench clean check-java
+.PHONY: install demo test test-fast lint bench clean check-java
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -40,8 +40,12 @@ demo: install check-java
 	tail -1 build/a2b2c1/commands.txt
 
 # check-java first: without Java 17 the planning tests would skip and the run look green.
+# The tests run on every core (pytest-xdist); test-fast leaves out those marked slow.
 test: install check-java
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n auto
+
+test-fast: install check-java
+	$(BIN)/python -m pytest -n auto -m "not slow"
 
 lint: install
 	$(BIN)/ruff check src tests benchmarks

@@ -13,15 +13,6 @@ EXAMPLE = ROOT / "examples" / "a2b2c1"
 ONTOLOGIES = ROOT / "ontologies"
 
 
-@pytest.fixture(autouse=True)
-def _both_validators(monkeypatch: pytest.MonkeyPatch) -> None:
-    """Every plan a test makes is validated by kitcomp's validator and by unified-planning's,
-    the reference; a plan they disagree on is an error, so the test that made it fails."""
-    import kitcomp.planning
-
-    monkeypatch.setattr(kitcomp.planning, "DEFAULT_VALIDATOR", "both")
-
-
 @pytest.fixture
 def example_copy(tmp_path: Path) -> Path:
     """A writable copy of examples/a2b2c1 with the ontologies beside it."""

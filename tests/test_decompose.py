@@ -74,14 +74,14 @@ def test_a_condition_tying_two_kits_does_not_split(three: Compiled) -> None:
 
 @needs_java
 def test_per_kit_plans_two_sub_problems_and_reuses_the_third(three: Compiled) -> None:
-    result = plan(three, strategy="per-kit")
+    result = plan(three, strategy="per-kit", validator="both")
     assert result.solved, result.message
     assert result.strategy == "per-kit"
     assert "3 Kit sub-problems, 2 planned, 1 reused by renaming" in result.message
     # kit after kit: every step of a kit comes before the first step of the next
     order = [k for k in (_kit_of(s) for s in result.steps) if k is not None]
     assert order == sorted(order, key=KITS.index)
-    # validated against the faithful problem (and, in the tests, by both validators)
+    # validated against the faithful problem, by both validators
     assert result.validator == "both" and result.times["validate"] > 0
     whole = plan(three, strategy="whole")
     assert whole.solved and whole.strategy == "whole"

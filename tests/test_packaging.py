@@ -134,6 +134,7 @@ def _run(exe: Path, *args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
                           timeout=600)
 
 
+@pytest.mark.slow
 def test_the_wheel_works_in_a_fresh_venv_outside_the_repository(wheel: Path,
                                                                  tmp_path: Path) -> None:
     """pip install kitcomp.whl into a new venv; example, plan and check-predicates there."""

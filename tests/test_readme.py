@@ -58,6 +58,7 @@ def workdir(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     return tmp_path
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not JAVA, reason="the README's plans need Java for the planner")
 def test_every_kitcomp_line_runs(runner: CliRunner, workdir: Path) -> None:
     commands = _commands()

@@ -32,7 +32,8 @@ print(json.dumps({"seconds": seconds,
                   "effect": types(soap + "put-part.eff.part-location-kit")}))
 """
 
-pytestmark = pytest.mark.skipif(shutil.which("java") is None, reason="HermiT needs Java")
+pytestmark = [pytest.mark.skipif(shutil.which("java") is None, reason="HermiT needs Java"),
+              pytest.mark.slow]
 
 
 @pytest.mark.parametrize("name", ["soap.owl", "fmea.owl"])
