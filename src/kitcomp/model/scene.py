@@ -54,6 +54,18 @@ class SceneObject:
     declared: tuple[tuple[str, str], ...] = ()
     #: The kind of its shape: "box", "cylinder" (axis along its Z) or "mesh"; pictures use it.
     shape: str = "box"
+    #: The shape in its own frame, for a physics model: a box's (length, width, height), a
+    #: cylinder's (diameter, diameter, height), a mesh's extent; None: only the bounds are known.
+    size: Vec3 | None = None
+    #: The height of a box's or cylinder's bottom face on the object's Z axis.
+    base: float = 0.0
+    #: A mesh's vertices in the object's frame (empty for a box or cylinder).
+    vertices: tuple[Vec3, ...] = field(default=(), compare=False, repr=False)
+    #: Whether a box or cylinder is closed at the top (the Kitting ontology's HasTop); False: a
+    #: floor and walls, so that things lie in it (an open tray); None: the file does not say.
+    has_top: bool | None = None
+    #: The mass in kilograms (a stock-keeping unit's weight); None when the file gives none.
+    mass: float | None = None
 
     def __post_init__(self) -> None:
         if not self.name or self.name == WORLD:
@@ -71,6 +83,18 @@ class SceneObject:
         for relation, other in self.declared:
             if relation not in DECLARED_RELATIONS or other in (self.name, WORLD, ""):
                 raise ValueError(f"object {self.name}: cannot be declared {relation} {other}")
+        self._check_physical()
+
+    def _check_physical(self) -> None:
+        if self.size is not None and (len(self.size) != 3 or not _finite(self.size)
+                                      or min(self.size) < 0.0):
+            raise ValueError(f"object {self.name}: size must be 3 finite floats >= 0")
+        if not _finite((self.base,)):
+            raise ValueError(f"object {self.name}: base must be a finite float")
+        if any(len(v) != 3 or not _finite(v) for v in self.vertices):
+            raise ValueError(f"object {self.name}: vertices must be 3 finite floats each")
+        if self.mass is not None and not (_finite((self.mass,)) and self.mass > 0.0):
+            raise ValueError(f"object {self.name}: mass must be a finite float > 0 (kg)")
 
     @property
     def point(self) -> Vec3:
@@ -96,13 +120,30 @@ class SceneObject:
 
 
 @dataclass(frozen=True)
+class Stamp:
+    """Which plan a snapshot belongs to (an id, such as a hash of its steps) and the plan step
+    it was taken after (0: before the first step)."""
+
+    plan: str
+    step: int
+
+    def __post_init__(self) -> None:
+        if not self.plan:
+            raise ValueError("a stamp names its plan")
+        if isinstance(self.step, bool) or not isinstance(self.step, int) or self.step < 0:
+            raise ValueError(f"a stamp's step is a whole number >= 0, got {self.step!r}")
+
+
+@dataclass(frozen=True)
 class Scene:
-    """A snapshot: objects in file order, the length tolerance (metres), when, and from where."""
+    """A snapshot: objects in file order, the length tolerance (metres), when, from where, and
+    (for a snapshot of a run) the plan and step it was taken after."""
 
     objects: tuple[SceneObject, ...]
     tolerance: float = DEFAULT_TOLERANCE
     timestamp: str | None = None
     source: str = ""
+    stamp: Stamp | None = None
     _index: dict[str, int] = field(init=False, repr=False, compare=False)
     _names: tuple[str, ...] = field(init=False, repr=False, compare=False)
 

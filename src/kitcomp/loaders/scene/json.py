@@ -36,6 +36,7 @@ from kitcomp.model.scene import (
     WORLD,
     Scene,
     SceneObject,
+    Stamp,
 )
 from kitcomp.resources import data_dir
 
@@ -60,6 +61,8 @@ class _Spec:
     pose: Pose
     shape: Shape
     declared: tuple[tuple[str, str], ...] = ()
+    has_top: bool | None = None
+    mass: float | None = None
 
 
 #: Where a JSON path of a scene document lies in its file: (path, object name) -> location.
@@ -145,6 +148,8 @@ def scene_from_doc(
         tolerance=_tolerance(doc, objects, ctx),
         timestamp=doc.get("timestamp"),
         source=source,
+        stamp=Stamp(str(doc["stamp"]["plan"]), int(doc["stamp"]["step"])) if "stamp" in doc
+        else None,
     )
 
 
@@ -269,9 +274,14 @@ def _read_objects(items: list[dict[str, Any]], ctx: _Ctx) -> list[_Spec]:
         first[name] = i
         _check_class(str(item["class"]), i, name, ctx)
         declared = tuple((str(d["relation"]), str(d["ref"])) for d in item.get("declared", ()))
+        mass = _float(item["mass"]) if "mass" in item else None
+        if mass is not None and not math.isfinite(mass):
+            where = ctx.where(f"$.objects[{i}].mass", name)
+            raise ModelError(f"mass {mass} is not a finite number", where)
         specs.append(_Spec(i, name, str(item["class"]), str(item["pose"]["ref"]),
                            _read_pose(item["pose"], i, name, ctx),
-                           _read_shape(item["shape"], i, name, ctx), declared))
+                           _read_shape(item["shape"], i, name, ctx), declared,
+                           next(iter(item["shape"].values())).get("has_top"), mass))
     return specs
 
 
@@ -403,8 +413,20 @@ def _place(specs: list[_Spec], order: list[int], ctx: _Ctx) -> tuple[SceneObject
         lo, hi = s.shape.world_bounds(m)
         _check_extent(float(np.abs(np.concatenate([lo, hi])).max()), i, s.name, ctx)
         objects.append(SceneObject(s.name, s.cls, s.ref, matrix_to_tuple(m), _vec(list(lo)),
-                                   _vec(list(hi)), s.declared, type(s.shape).__name__.lower()))
+                                   _vec(list(hi)), s.declared, type(s.shape).__name__.lower(),
+                                   *_local(s.shape), has_top=s.has_top, mass=s.mass))
     return tuple(objects)
+
+
+def _local(shape: Shape) -> tuple[tuple[float, float, float], float, tuple[Any, ...]]:
+    """A shape in its own frame, as a SceneObject keeps it: size, base, vertices."""
+    if isinstance(shape, Box):
+        return (shape.length, shape.width, shape.height), shape.base, ()
+    if isinstance(shape, Cylinder):
+        d = 2.0 * shape.radius
+        return (d, d, shape.height), shape.base, ()
+    v = shape.vertices
+    return _vec(list(v.max(axis=0) - v.min(axis=0))), float(v[:, 2].min()), tuple(map(_vec, v))
 
 
 def _check_extent(far: float, i: int, name: str, ctx: _Ctx) -> None:
