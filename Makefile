@@ -8,7 +8,7 @@ STAMP := $(VENV)/.installed
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[dev,plot,mesh]'
+	$(BIN)/python -m pip install --quiet -e '.[dev,plot,mesh,sim]'
 	# bytecode, as installing a wheel writes it: start-up stays fast where PYTHONDONTWRITEBYTECODE is set
 	$(BIN)/python -m compileall -q src
 	touch $(STAMP)

@@ -118,7 +118,7 @@ def test_modules_stay_small(module: str) -> None:
 
 def test_the_command_line_starts_without_heavy_libraries() -> None:
     code = ("import sys, kitcomp.cli; heavy = ('unified_planning', 'up_enhsp', 'owlready2', "
-            "'rdflib', 'matplotlib', 'trimesh', 'numpy', 'lxml', 'pyhornedowl'); "
+            "'rdflib', 'matplotlib', 'trimesh', 'numpy', 'lxml', 'pyhornedowl', 'mujoco'); "
             "print(sorted({m.split('.')[0] for m in sys.modules if m.startswith(heavy)}))")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           check=True)

@@ -1,0 +1,28 @@
+"""The physics twin: a cell in MuJoCo that carries out a CRCL program and is sensed step by step.
+
+    >>> twin = PhysicsTwin(knowledge)                      # mujoco from the `sim` extra
+    >>> for step, snapshot, log in run_program(twin, scene, commands, plan_id(texts)):
+    ...     checks = run_checks(Evaluator(knowledge, snapshot), ...)
+
+`Twin` is what a monitor drives (reset from a scene, run one step's commands, take a
+snapshot). See docs/twin.md.
+"""
+
+from __future__ import annotations
+
+from kitcomp.execution.physics.faults import KINDS as FAULTS
+from kitcomp.execution.physics.faults import Fault, parse_fault
+from kitcomp.execution.physics.program import (
+    ProgramStep,
+    Twin,
+    check_program,
+    program_steps,
+    run_program,
+)
+from kitcomp.execution.physics.settings import Settings
+from kitcomp.execution.physics.snapshot import PHYSICS_SOURCE, plan_id, scene_document
+from kitcomp.execution.physics.twin import PhysicsTwin, StepLog
+
+__all__ = ["FAULTS", "PHYSICS_SOURCE", "Fault", "PhysicsTwin", "ProgramStep", "Settings",
+           "StepLog", "Twin", "check_program", "parse_fault", "plan_id", "program_steps",
+           "run_program", "scene_document"]
