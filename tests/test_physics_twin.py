@@ -331,3 +331,73 @@ def test_the_twin_does_not_load_on_import(tmp_path: Path) -> None:
                           check=True, cwd=tmp_path)
     assert done.stdout.strip() == "[]"
 
+
+# -- pictures ---------------------------------------------------------------------------------
+
+def _near(image: object, anchor: tuple[float, float], wanted: object, radius: int = 6) -> bool:
+    """Whether a pixel within `radius` of `anchor` has the colour `wanted` tells (a test)."""
+    import numpy as np
+
+    pixels = np.asarray(image, dtype=float)
+    x, y = round(anchor[0]), round(anchor[1])
+    patch = pixels[max(y - radius, 0):y + radius + 1, max(x - radius, 0):x + radius + 1]
+    return bool(any(wanted(p) for row in patch for p in row))  # type: ignore[operator]
+
+
+def test_a_picture_shows_the_failed_part_highlighted_and_its_place_as_a_ghost(
+        knowledge: Knowledge, cell: tuple[list[PlanStep], list[ProgramStep]]) -> None:
+    from kitcomp.execution.cell import Cell
+    from kitcomp.execution.physics import NoRenderer, cell_png
+    from kitcomp.execution.physics.render import View, render
+
+    steps, program = cell
+    number = steps.index(PUT_B) + 1
+    machine = _run(knowledge, program, number - 1)
+    planned = Cell(machine.snapshot(), knowledge, tool="part_gripper", held="part_b_1")
+    planned.step(PUT_B)
+    ghost = planned.scene.get("part_b_1")
+    machine.run(program[number].commands, parse_fault("drop"))
+    after = machine.snapshot()
+    try:
+        shot = render(after, knowledge, highlight=("part_b_1",), ghosts=(ghost,),
+                      view=View(focus=("part_b_1", "kit_a2b2c1")), size=(640, 480))
+    except NoRenderer as e:
+        pytest.skip(f"no OpenGL renderer here: {e.message()}")
+    assert shot.image.shape == (480, 640, 3)
+    assert set(shot.anchors) == {"part_b_1", "ghost_part_b_1"}
+    assert _near(shot.image, shot.anchors["part_b_1"],
+                 lambda p: p[0] > 1.5 * p[1] and p[2] > 1.5 * p[1])  # magenta: highlighted
+    assert _near(shot.image, shot.anchors["ghost_part_b_1"],
+                 lambda p: p[1] > p[0] + 20 and p[1] > p[2] + 10)  # green: the ghost
+    png = cell_png(after, knowledge, highlight=("part_b_1", "kit_a2b2c1"), ghosts=(ghost,),
+                   title="put-part: part-dropped", size=(640, 480))
+    assert png.startswith(b"\x89PNG\r\n\x1a\n") and len(png) > 20_000
+
+
+def test_without_an_opengl_renderer_a_picture_is_one_line_saying_so(
+        knowledge: Knowledge, monkeypatch: pytest.MonkeyPatch) -> None:
+    import mujoco
+
+    from kitcomp.execution.physics import NoRenderer
+    from kitcomp.execution.physics.render import render
+
+    def broken(*_: object) -> None:
+        raise RuntimeError("Attempt to call an undefined function eglGetDisplay")
+
+    monkeypatch.setattr(mujoco, "Renderer", broken)
+    with pytest.raises(NoRenderer) as caught:
+        render(read_scene(SCENE), knowledge)
+    message = caught.value.message()
+    assert message.startswith("no OpenGL renderer for 3-D pictures (Attempt to call")
+    assert "MUJOCO_GL=egl or osmesa" in message and "\n" not in message
+
+
+def test_labels_are_spread_a_line_apart_within_the_picture() -> None:
+    import itertools
+
+    from kitcomp.execution.physics.picture import spread
+
+    out = spread([0.5, 0.5, 0.51, 0.52, 0.99, 1.0], 0.05, 0.05, 0.95)
+    assert all(b - a >= 0.05 - 1e-12 for a, b in itertools.pairwise(out))
+    assert out[0] >= 0.05 and out[-1] <= 0.95
+    assert spread([0.1, 0.3], 0.05) == [0.1, 0.3]  # where they fit, where they were wanted
