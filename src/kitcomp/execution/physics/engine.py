@@ -47,6 +47,10 @@ class Engine:
         self._weld = {self._name("mjOBJ_EQUALITY", i).partition("/")[2]: i
                       for i in range(self._model.neq)}
         self._data.eq_active[:] = 0
+        self._dofs: dict[tuple[str, ...], NDArray[np.int64]] = {}
+        model = self._model
+        self._free = tuple(n for n, i in self._body.items()
+                           if model.body_jntnum[i] == 1 and model.body_mocapid[i] < 0)
         mj.mj_forward(self._model, self._data)
 
     def _name(self, kind: str, index: int) -> str:
@@ -66,9 +70,7 @@ class Engine:
 
     def bodies(self) -> tuple[str, ...]:
         """The free bodies, by name."""
-        model = self._model
-        return tuple(n for n, i in self._body.items()
-                     if model.body_jntnum[i] == 1 and model.body_mocapid[i] < 0)
+        return self._free
 
     def pose(self, body: str) -> NDArray[np.float64]:
         """The 4x4 world transform of `body` (its frame, not its centre of mass)."""
@@ -101,13 +103,16 @@ class Engine:
                               np.ascontiguousarray(transform[:3, :3]).ravel())
 
     def speed(self, bodies: tuple[str, ...]) -> float:
-        """The largest linear speed (m/s) or angular speed / 10 of `bodies`."""
-        model, top = self._model, 0.0
-        for b in bodies:
-            v = model.jnt_dofadr[model.body_jntadr[self._body[b]]]
-            vel = self._data.qvel[v:v + 6]
-            top = max(top, float(np.linalg.norm(vel[:3])), float(np.linalg.norm(vel[3:])) / 10)
-        return top
+        """The largest linear speed (m/s) or angular speed / 10 of free bodies `bodies`."""
+        if not bodies:
+            return 0.0
+        if bodies not in self._dofs:
+            model = self._model
+            starts = [model.jnt_dofadr[model.body_jntadr[self._body[b]]] for b in bodies]
+            self._dofs[bodies] = np.add.outer(np.array(starts), np.arange(6))
+        vel = self._data.qvel[self._dofs[bodies]]
+        return float(max(np.linalg.norm(vel[:, :3], axis=1).max(),
+                         np.linalg.norm(vel[:, 3:], axis=1).max() / 10.0))
 
     # -- holding ---------------------------------------------------------------------------------
     def hold(self, holder: str, body: str, relative: NDArray[np.float64] | None = None,

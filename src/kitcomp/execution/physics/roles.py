@@ -14,6 +14,8 @@ from __future__ import annotations
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from kitcomp.execution.cell import is_container
 from kitcomp.model.knowledge import Knowledge
 from kitcomp.model.scene import WORLD, Scene, SceneObject
@@ -78,15 +80,21 @@ def _ref_order(scene: Scene) -> Iterator[SceneObject]:
         yield from visit(o)
 
 
-def _holds_another(scene: Scene, o: SceneObject, aliases: set[str]) -> bool:
+def _holding(scene: Scene, aliases: set[str]) -> set[str]:
+    """The objects another object (not another name of a body) stands inside of: its footprint
+    within theirs, its bottom between their bottom and top."""
     t = scene.tolerance
-    for other in scene.objects:
-        if other.name == o.name or other.name in aliases:
-            continue
-        inside = all(other.lo[i] >= o.lo[i] - t and other.hi[i] <= o.hi[i] + t for i in (0, 1))
-        if inside and other.lo[2] >= o.lo[2] - t and other.lo[2] < o.hi[2] - t:
-            return True
-    return False
+    others = [o for o in scene.objects if o.name not in aliases]
+    lo = np.array([o.lo for o in others]).reshape(-1, 3)
+    hi = np.array([o.hi for o in others]).reshape(-1, 3)
+    out = set()
+    for k, o in enumerate(others):
+        inside = ((lo[:, :2] >= np.array(o.lo[:2]) - t) & (hi[:, :2] <= np.array(o.hi[:2]) + t)
+                  ).all(axis=1) & (lo[:, 2] >= o.lo[2] - t) & (lo[:, 2] < o.hi[2] - t)
+        inside[k] = False
+        if inside.any():
+            out.add(o.name)
+    return out
 
 
 def find_roles(scene: Scene, knowledge: Knowledge, floor: float = 0.0) -> Roles:
@@ -110,11 +118,12 @@ def find_roles(scene: Scene, knowledge: Knowledge, floor: float = 0.0) -> Roles:
         if any(tree.is_a(o.cls, c) for c in moved) or rests_on_free or o.ref == robot:
             free.add(o.name)
     aliases = {o for o, b in body_of.items() if o != b}
+    holding = _holding(scene, aliases)
     open_top = frozenset(
         o.name for o in scene.objects if o.name in body_of and o.name not in aliases
         and o.shape in ("box", "cylinder")
         and (o.has_top is False or (o.has_top is None and (
-            is_container(knowledge, o) or _holds_another(scene, o, aliases)))))
+            is_container(knowledge, o) or o.name in holding))))
     effectors = frozenset(n for n in free if tree.is_a(scene.get(n).cls, END_EFFECTOR))
     carried = frozenset(n for n in free if scene.get(n).ref == robot)
     lift = _lifts(scene, body_of, open_top, floor)

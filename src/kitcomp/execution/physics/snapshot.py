@@ -59,16 +59,21 @@ class Placer:
         self.frame = inverse @ frame(o)
         self.shape = shape_of(o)
 
-    def at(self, body: NDArray[np.float64], ref: str,
-           noise: NDArray[np.float64] | None = None) -> SceneObject:
+    def box(self, body: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """The object's world bounds (lo, hi) with its body at world transform `body`."""
+        return self.shape.world_bounds(body @ self.frame)
+
+    def at(self, body: NDArray[np.float64], ref: str, noise: NDArray[np.float64] | None = None,
+           declared: tuple[tuple[str, str], ...] = ()) -> SceneObject:
         """The object with its body at world transform `body`, posed relative to `ref`, its
-        position off by `noise` (a sensor's error), if given."""
+        position off by `noise` (a sensor's error), if given, declared in or on nothing more
+        than `declared`."""
         transform, shape_frame = body @ self.transform, body @ self.frame
         if noise is not None:
             transform[:3, 3] += noise
             shape_frame[:3, 3] += noise
         lo, hi = self.shape.world_bounds(shape_frame)
-        return replace(self.object, ref=ref, transform=_tuple(transform), declared=(),
+        return replace(self.object, ref=ref, transform=_tuple(transform), declared=declared,
                        lo=(float(lo[0]), float(lo[1]), float(lo[2])),
                        hi=(float(hi[0]), float(hi[1]), float(hi[2])))
 

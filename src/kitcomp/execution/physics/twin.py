@@ -19,14 +19,14 @@ from numpy.typing import NDArray
 from kitcomp.errors import ModelError
 from kitcomp.execution.physics.engine import Engine
 from kitcomp.execution.physics.faults import Fault
-from kitcomp.execution.physics.mjcf import cell_mjcf, frame
+from kitcomp.execution.physics.mjcf import cell_mjcf
 from kitcomp.execution.physics.motion import Leg, path, samples
 from kitcomp.execution.physics.roles import Roles, find_roles, floor_thickness
+from kitcomp.execution.physics.sensing import Box, Sensor
 from kitcomp.execution.physics.settings import Settings
-from kitcomp.execution.physics.snapshot import PHYSICS_SOURCE, Placer
 from kitcomp.model.commands import Command, ToolPose
 from kitcomp.model.knowledge import Knowledge
-from kitcomp.model.scene import WORLD, Scene, SceneObject, Stamp
+from kitcomp.model.scene import Scene, Stamp
 from kitcomp.model.vocabulary import PART, VACUUM_EFFECTOR
 
 Mat = NDArray[np.float64]
@@ -75,19 +75,12 @@ class PhysicsTwin:
         parts = frozenset(o.name for o in scene.objects
                           if self.knowledge.tree.is_a(o.cls, PART))
         self._engine = Engine(cell_mjcf(scene.objects, self.roles, s, self.floor, parts))
-        robot = scene.get(self.roles.robot)
-        self.placers = {o.name: Placer(o, frame(scene.get(self.roles.body_of[o.name])))
-                        for o in scene.objects if o.name != robot.name}
-        start = np.eye(4)
-        start[:3, 3] = robot.bottom
-        self.robot_placer = Placer(robot, start)
-        self.tool_pose = start
-        self.outer = {b: self._outer(b) for b in set(self.roles.body_of.values())}
+        self.sensor = Sensor(scene, self.roles, self.floor, self.pose_noise, self.seed)
+        self.tool_pose = self.sensor.tool_point.copy()
         self.tool: str | None = None
         self.held: str | None = None
-        self.rng = np.random.default_rng(self.seed)
         for body in sorted(self.roles.carried):
-            self.engine.hold(robot.name, body, not_touching=body not in self.roles.effectors)
+            self.engine.hold(self.roles.robot, body, not_touching=body not in self.roles.effectors)
             if body in self.roles.effectors:
                 self.tool = body
             else:
@@ -100,14 +93,6 @@ class PhysicsTwin:
         if self._engine is None:
             raise RuntimeError("reset the twin with a scene first")
         return self._engine
-
-    def _outer(self, body: str) -> str:
-        """The member of `body` that no other member is posed relative to (a kit, not its
-        tray): what something resting on the body rests on."""
-        members = self.roles.members(body)
-        refs = {self.scene0.get(m).ref for m in members}
-        outer = [m for m in members if m not in refs]
-        return outer[0] if outer else body
 
     # -- carrying out commands ---------------------------------------------------------------------
     def run(self, commands: Sequence[Command], fault: Fault | None = None) -> StepLog:
@@ -176,18 +161,19 @@ class PhysicsTwin:
         """The height a joint move crosses the cell at: the clearance above the highest object
         the tool could hit, with what hangs below the tool point."""
         carried = {self.tool, self.held} - {None}
-        now = {o.name: o for o in self.snapshot(noise=False).objects}
-        top = max((o.hi[2] for n, o in now.items() if n != self.roles.robot
-                   and self.roles.body_of[n] not in carried), default=0.0)
-        bottoms = [o.lo[2] for n, o in now.items() if n != self.roles.robot
-                   and self.roles.body_of[n] in carried]
+        boxes = self._boxes()
+        top = max([self.sensor.static_top, *(float(hi[2]) for b, (_, hi) in boxes.items()
+                                             if b not in carried)])
+        bottoms = [float(lo[2]) for b, (lo, _) in boxes.items() if b in carried]
         point = float(self.tool_pose[2, 3])
         hang = point - min(bottoms, default=point)
         return top + max(hang, 0.0) + self.settings.clearance
 
     # -- grasping and tool changes ---------------------------------------------------------------
-    def _bounds(self, body: str) -> SceneObject:
-        return self.placers[body].at(self.engine.pose(body), WORLD)
+    def _boxes(self, bodies: tuple[str, ...] | None = None) -> dict[str, Box]:
+        """The world bounds of free bodies (all of them if not named)."""
+        engine = self.engine
+        return self.sensor.boxes({b: engine.pose(b) for b in (bodies or engine.bodies())})
 
     def _set_end_effector(self, setting: float, log: StepLog) -> None:
         if self.tool is None:
@@ -203,17 +189,13 @@ class PhysicsTwin:
     def _grasp(self, log: StepLog) -> None:
         if self.held is not None:
             return
-        cup = self._bounds(self.tool or "")
-        x, y, z = cup.bottom
+        boxes = self._boxes()
+        (lo, hi) = boxes[self.tool or ""]
+        x, y, z = (lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0, lo[2]
         t, reach = self.scene0.tolerance, self.settings.grasp_reach
-        found = []
-        for body in self.engine.bodies():
-            if body == self.tool:
-                continue
-            o = self._bounds(body)
-            if abs(o.hi[2] - z) <= reach and o.lo[0] - t <= x <= o.hi[0] + t \
-                    and o.lo[1] - t <= y <= o.hi[1] + t:
-                found.append((o.hi[2], body))
+        found = [(float(top[2]), body) for body, (low, top) in boxes.items()
+                 if body != self.tool and abs(top[2] - z) <= reach
+                 and low[0] - t <= x <= top[0] + t and low[1] - t <= y <= top[1] + t]
         if not found:
             log.events.append("the grasp found nothing under the cup")
             return
@@ -231,17 +213,16 @@ class PhysicsTwin:
             return
         x, y, z = self.tool_pose[:3, 3]
         t, reach = self.scene0.tolerance, self.settings.attach_reach
-        found = []
-        for body in sorted(self.roles.effectors):
-            o = self._bounds(body)
-            if -t <= z - o.hi[2] <= reach and o.lo[0] <= x <= o.hi[0] and o.lo[1] <= y <= o.hi[1]:
-                found.append((z - o.hi[2], body))
+        boxes = self._boxes(tuple(sorted(self.roles.effectors)))
+        found = [(float(z - hi[2]), body) for body, (lo, hi) in boxes.items()
+                 if -t <= z - hi[2] <= reach and lo[0] <= x <= hi[0] and lo[1] <= y <= hi[1]]
         if not found:
             log.events.append("the tool changer found no end effector under it")
             return
         tool = min(found)[1]
         mount = self.engine.pose(tool)
-        mount[:3, 3] += np.array([x, y, z]) - np.array(self._bounds(tool).bottom)
+        lo, hi = boxes[tool]
+        mount[:3, 3] += np.array([x - (lo[0] + hi[0]) / 2.0, y - (lo[1] + hi[1]) / 2.0, z - lo[2]])
         self.engine.set_pose(tool, mount)
         self.engine.hold(self.roles.robot or "", tool)
         self.tool = tool
@@ -261,80 +242,9 @@ class PhysicsTwin:
         return False
 
     def snapshot(self, stamp: Stamp | None = None, noise: bool = True) -> Scene:
-        """The cell as a sensor sees it now: every object where its body is, posed relative to
-        what it rests on or hangs from, stamped with `stamp`; with the twin's pose noise unless
-        `noise` is False."""
-        engine, roles = self.engine, self.roles
-        poses = {b: engine.pose(b) for b in set(roles.body_of.values()) if not roles.static(b)}
-        refs = self._refs(poses)
-        sigma = self.pose_noise if noise else 0.0
-        jitter = {b: self.rng.normal(0.0, sigma, 3) for b in sorted(set(roles.body_of.values()))
-                  } if sigma > 0.0 else {}
-        objects = []
-        for o in self.scene0.objects:
-            if o.name == roles.robot:
-                objects.append(self.robot_placer.at(engine.pose(o.name), o.ref))
-                continue
-            body = roles.body_of[o.name]
-            at = poses.get(body, frame(self.scene0.get(body)))
-            objects.append(self.placers[o.name].at(at, refs.get(o.name, o.ref),
-                                                   jitter.get(body)))
-        return Scene(tuple(objects), self.scene0.tolerance, source=PHYSICS_SOURCE, stamp=stamp)
-
-    def _refs(self, poses: dict[str, Mat]) -> dict[str, str]:
-        """What each moving object is posed relative to: the robot when it is held or worn,
-        else what it rests in or on (`_support`), else the world."""
-        roles = self.roles
-        now = {n: self.placers[n].at(poses.get(roles.body_of[n], frame(self.scene0.get(
-            roles.body_of[n]))), WORLD) for n in roles.body_of}
-        held = set(self.engine.held())
-        refs: dict[str, str] = {}
-        for body in poses:
-            if body in held:
-                refs[body] = roles.robot or WORLD
-            else:
-                support = self._support(now[body], now, held)
-                refs[body] = WORLD if support is None else self.outer[roles.body_of[support]]
-        for name, body in roles.body_of.items():
-            if name != body and body in poses:
-                ref = self.scene0.get(name).ref
-                refs[name] = ref if roles.body_of.get(ref) == body else body
-        return _without_cycles(refs, self.scene0)
-
-    def _support(self, o: SceneObject, now: dict[str, SceneObject],
-                 held: set[str]) -> str | None:
-        """What `o` rests on, by the geometry as the checks see it: the smallest open container
-        whose floor it stands on, its footprint inside the container's; else the highest object
-        whose top face it stands on, their footprints overlapping."""
-        t, roles = self.scene0.tolerance, self.roles
-        inside, on = [], []
-        for name, c in now.items():
-            body = roles.body_of[name]
-            if body == roles.body_of[o.name] or body in held or name != body:
-                continue
-            footprint_in = all(c.lo[i] - t <= o.lo[i] and o.hi[i] <= c.hi[i] + t for i in (0, 1))
-            if name in roles.open_top and footprint_in and \
-                    c.lo[2] - t <= o.lo[2] <= c.lo[2] + self.floor + 2.0 * t:
-                inside.append(((c.hi[0] - c.lo[0]) * (c.hi[1] - c.lo[1]), name))
-            elif abs(o.lo[2] - c.hi[2]) <= 2.0 * t and all(
-                    c.lo[i] < o.hi[i] and o.lo[i] < c.hi[i] for i in (0, 1)):
-                on.append((-c.hi[2], name))
-        if inside:
-            return min(inside)[1]
-        return min(on)[1] if on else None
-
-
-def _without_cycles(refs: dict[str, str], scene: Scene) -> dict[str, str]:
-    """`refs`, an object whose chain of references comes back to it posed in the world."""
-    def ref_of(name: str) -> str:
-        return refs.get(name, scene.get(name).ref if scene.has(name) else WORLD)
-
-    for name in sorted(refs):
-        seen, here = {name}, ref_of(name)
-        while here != WORLD:
-            if here in seen:
-                refs[name] = WORLD
-                break
-            seen.add(here)
-            here = ref_of(here)
-    return refs
+        """The cell as a sensor sees it now (sensing.py), stamped with `stamp`; with the twin's
+        pose noise unless `noise` is False."""
+        engine = self.engine
+        poses = {b: engine.pose(b) for b in engine.bodies()}
+        return self.sensor.snapshot(poses, engine.pose(self.roles.robot or ""),
+                                    set(engine.held()), stamp, noise)
