@@ -90,6 +90,7 @@ def _relation(knowledge: Knowledge, scene: Scene, relation: str, a: str, b: str)
     return ev.value(formula, scene.index(a), scene.index(b))
 
 
+@pytest.mark.slow
 def test_the_whole_program_runs_and_every_step_checks_out(
         knowledge: Knowledge, cell: tuple[list[PlanStep], list[ProgramStep]]) -> None:
     steps, program = cell

@@ -1,0 +1,158 @@
+"""Physics twin benchmark: `python -m benchmarks.twin`.
+
+The a2b2c1 CRCL program (the plan of tests/data/a2b2c1-plan.txt, turned into commands as
+`kitcomp commands` does) carried out on the MuJoCo twin from scenes/00-initial.json, a snapshot
+taken after each step: without a fault and with a drop at step 9 (put-part). Wall seconds
+against simulated seconds (how much faster than real time). Then larger cells
+(benchmarks/scenes.py: trays of 30 parts on stands) built and brought to rest, and one part
+carried from its tray into the kit; and one 3-D picture. Medians of 3, in one process after a
+warm-up (imports and MuJoCo's first model are not counted). The table is printed and written to
+benchmarks/results/twin.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import statistics
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from benchmarks.scenes import kitting_scene
+
+ROOT = Path(__file__).resolve().parents[1]
+RESULTS = Path(__file__).resolve().parent / "results"
+SCENE = ROOT / "examples" / "a2b2c1" / "scenes" / "00-initial.json"
+PLAN = ROOT / "tests" / "data" / "a2b2c1-plan.txt"
+SIZES = (100, 1_000)
+RUNS = 3
+
+
+def _steps() -> list[Any]:
+    from kitcomp.model.plan import PlanStep
+    from kitcomp.pddl.plans import parse_plan_text
+
+    text = "\n".join(line.split(" ", 1)[1] for line in PLAN.read_text().splitlines()
+                     if line[:1].isdigit())
+    return [PlanStep(a, args) for a, args in parse_plan_text(text)]
+
+
+def _timed(work: Callable[[], Any], runs: int) -> tuple[float, Any]:
+    seconds, result = [], None
+    for _ in range(runs):
+        start = time.perf_counter()
+        result = work()
+        seconds.append(time.perf_counter() - start)
+    return statistics.median(seconds), result
+
+
+def _program_run(knowledge: Any, scene: Any, commands: Any, faults: dict[int, Any]) -> float:
+    """Carry the program out; the simulated seconds it took."""
+    from kitcomp.execution.physics import PhysicsTwin, run_program
+
+    twin = PhysicsTwin(knowledge)
+    for _ in run_program(twin, scene, commands, "bench", faults):
+        pass
+    return twin.engine.time
+
+
+def _a2b2c1_rows(knowledge: Any, runs: int) -> list[str]:
+    from kitcomp.execution.commands import plan_commands
+    from kitcomp.execution.physics import parse_fault
+    from kitcomp.loaders.scene import read_scene
+
+    scene = read_scene(SCENE)
+    commands = plan_commands(_steps(), scene, knowledge)
+    rows = []
+    for label, faults in (("no fault", {}), ("9:drop", {9: parse_fault("drop")})):
+        wall, simulated = _timed(lambda f=faults: _program_run(knowledge, scene, commands, f),
+                                 runs)
+        rows.append(f"| a2b2c1, 25 steps, {label} | {len(scene.objects)} | {wall:.2f} | "
+                    f"{simulated:.1f} | {simulated / wall:.0f} | {wall / 25 * 1000:.0f} |")
+        print(rows[-1], flush=True)
+    return rows
+
+
+def _scale_rows(knowledge: Any, runs: int) -> list[str]:
+    from kitcomp.execution.commands import plan_commands
+    from kitcomp.execution.physics import PhysicsTwin, program_steps
+    from kitcomp.loaders.scene import parse_scene
+    from kitcomp.model.plan import PlanStep
+
+    steps = [PlanStep("attach-eff", ("robot_1", "part_gripper", "part_gripper_holder")),
+             PlanStep("take-part", ("robot_1", "part_1_1", "tray_1", "part_gripper",
+                                    "work_table_1", "kit_1")),
+             PlanStep("put-part", ("robot_1", "part_1_1", "kit_1", "work_table_1", "tray_1"))]
+    rows = []
+    for n in SIZES:
+        scene = parse_scene(json.dumps(kitting_scene(n)), f"cell-{n}.json")
+        program = program_steps(plan_commands(steps, scene, knowledge))
+        twin = PhysicsTwin(knowledge)
+        build, _ = _timed(lambda s=scene, t=twin: t.reset(s), runs)
+
+        def carry(s: Any = scene, t: PhysicsTwin = twin, p: Any = program) -> float:
+            t.reset(s)
+            begin = t.engine.time
+            for step in p:
+                t.run(step.commands)
+            t.snapshot()
+            return t.engine.time - begin
+
+        whole, simulated = _timed(carry, runs)
+        wall = whole - build
+        rows.append(f"| {n:,} objects: build and rest | {len(scene.objects):,} | {build:.2f} | "
+                    "| | |")
+        rows.append(f"| {n:,} objects: carry one part (3 steps) | {len(scene.objects):,} | "
+                    f"{wall:.2f} | {simulated:.1f} | {simulated / wall:.0f} | "
+                    f"{wall / 3 * 1000:.0f} |")
+        print(*rows[-2:], sep="\n", flush=True)
+    return rows
+
+
+def _picture(knowledge: Any, runs: int) -> str:
+    from kitcomp.errors import KitcompError
+    from kitcomp.execution.physics import cell_png
+    from kitcomp.loaders.scene import read_scene
+
+    scene = read_scene(SCENE)
+    try:
+        seconds, png = _timed(lambda: cell_png(scene, knowledge, highlight=("part_b_1",),
+                                               size=(1200, 800)), runs)
+    except KitcompError as e:
+        return f"3-D picture: none ({e.message()})."
+    return (f"A labelled 3-D picture of the a2b2c1 cell (1200 x 800, PNG of {len(png):,} bytes): "
+            f"{seconds:.2f} s.")
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(prog="python -m benchmarks.twin", description=__doc__)
+    parser.add_argument("--runs", type=int, default=RUNS)
+    parser.add_argument("--out", type=Path, default=RESULTS / "twin.md")
+    args = parser.parse_args(argv)
+    from kitcomp.loaders import load_knowledge
+
+    knowledge = load_knowledge()
+    _timed(lambda: _a2b2c1_rows(knowledge, 1), 1)  # warm-up: imports, MuJoCo's first model
+    header = ["| run | objects | wall (s) | simulated (s) | faster than real time | "
+              "wall per step (ms) |", "|---|---:|---:|---:|---:|---:|"]
+    print("\n".join(header), flush=True)
+    rows = _a2b2c1_rows(knowledge, args.runs) + _scale_rows(knowledge, args.runs)
+    picture = _picture(knowledge, args.runs)
+    print(picture)
+    lines = ["# Physics twin benchmark", "",
+             f"Machine: {platform.machine()}, Python {platform.python_version()}; "
+             f"`python -m benchmarks.twin`. Medians of {args.runs} runs in one process after a "
+             "warm-up. *a2b2c1*: the program of tests/data/a2b2c1-plan.txt from "
+             "scenes/00-initial.json, a settled snapshot after every step. *N objects*: "
+             "benchmarks/scenes.py's cells (30 parts to a tray), built as a MuJoCo model and "
+             "brought to rest, then one part carried into the kit.", "",
+             *header, *rows, "", picture, ""]
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text("\n".join(lines), encoding="utf-8")
+
+
+if __name__ == "__main__":
+    main()
