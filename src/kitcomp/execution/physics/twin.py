@@ -72,6 +72,7 @@ class PhysicsTwin:
         if self.roles.robot is None:
             raise ModelError("the cell has no robot, so nothing carries a program out",
                              scene.source)
+        self.robot: str = self.roles.robot
         parts = frozenset(o.name for o in scene.objects
                           if self.knowledge.tree.is_a(o.cls, PART))
         self._engine = Engine(cell_mjcf(scene.objects, self.roles, s, self.floor, parts))
@@ -80,7 +81,7 @@ class PhysicsTwin:
         self.tool: str | None = None
         self.held: str | None = None
         for body in sorted(self.roles.carried):
-            self.engine.hold(self.roles.robot, body, not_touching=body not in self.roles.effectors)
+            self.engine.hold(self.robot, body, not_touching=body not in self.roles.effectors)
             if body in self.roles.effectors:
                 self.tool = body
             else:
@@ -101,7 +102,8 @@ class PhysicsTwin:
         drop_pending = fault is not None and fault.kind == "drop"
         for command in commands:
             if command.kind == "MoveTo" and command.pose is not None:
-                drop_pending = self._move(command, fault, drop_pending, log)
+                drop_pending = self._move(command.pose, command.straight, fault, drop_pending,
+                                          log)
             elif command.kind == "SetEndEffector" and command.setting is not None:
                 self._set_end_effector(command.setting, log)
             elif command.kind == "CloseToolChanger":
@@ -117,18 +119,18 @@ class PhysicsTwin:
         log.seconds = self.engine.time - start
         return log
 
-    def _move(self, command: Command, fault: Fault | None, drop_pending: bool,
+    def _move(self, to: ToolPose, straight: bool, fault: Fault | None, drop_pending: bool,
               log: StepLog) -> bool:
-        assert command.pose is not None
+        """Drive the tool point to `to`; whether a drop fault is still to happen."""
         s, engine = self.settings, self.engine
         target = np.eye(4)
-        target[:3, :3] = _rotation(command.pose)
-        target[:3, 3] = command.pose.point
+        target[:3, :3] = _rotation(to)
+        target[:3, 3] = to.point
         if fault is not None and fault.kind == "misplace":
             target[:3, 3] += np.array(fault.offset)
         start = self.tool_pose.copy()
         legs = [Leg(a, b, s.speed, s.acceleration)
-                for a, b in path(start[:3, 3], target[:3, 3], command.straight, self._travel())]
+                for a, b in path(start[:3, 3], target[:3, 3], straight, self._travel())]
         drop_here = drop_pending and self.held is not None
         slip = fault is not None and fault.kind == "slip"
         turning = not np.allclose(start[:3, :3], target[:3, :3])
@@ -137,7 +139,7 @@ class PhysicsTwin:
             pose[:3, 3] = point
             if turning:
                 pose[:3, :3] = engine.turn(start[:3, :3], target[:3, :3], share)
-            engine.move_mocap(self.roles.robot or "", pose)
+            engine.move_mocap(self.robot, pose)
             engine.step()
             if drop_here and share >= 0.5 and self.held is not None:
                 log.events.append(f"{self.held} dropped: the vacuum was lost (fault)")
@@ -148,7 +150,7 @@ class PhysicsTwin:
                                   "accelerated (fault)")
                 self._release()
         self.tool_pose = target
-        engine.move_mocap(self.roles.robot or "", target)
+        engine.move_mocap(self.robot, target)
         return drop_pending
 
     def _slips(self, acceleration: Mat) -> bool:
@@ -200,7 +202,7 @@ class PhysicsTwin:
             log.events.append("the grasp found nothing under the cup")
             return
         self.held = max(found)[1]
-        self.engine.hold(self.roles.robot or "", self.held, not_touching=True)
+        self.engine.hold(self.robot, self.held, not_touching=True)
         log.events.append(f"grasped {self.held}")
 
     def _release(self) -> None:
@@ -224,7 +226,7 @@ class PhysicsTwin:
         lo, hi = boxes[tool]
         mount[:3, 3] += np.array([x - (lo[0] + hi[0]) / 2.0, y - (lo[1] + hi[1]) / 2.0, z - lo[2]])
         self.engine.set_pose(tool, mount)
-        self.engine.hold(self.roles.robot or "", tool)
+        self.engine.hold(self.robot, tool)
         self.tool = tool
         log.events.append(f"took end effector {tool}")
 
@@ -246,5 +248,5 @@ class PhysicsTwin:
         pose noise unless `noise` is False."""
         engine = self.engine
         poses = {b: engine.pose(b) for b in engine.bodies()}
-        return self.sensor.snapshot(poses, engine.pose(self.roles.robot or ""),
+        return self.sensor.snapshot(poses, engine.pose(self.robot),
                                     set(engine.held()), stamp, noise)
