@@ -35,6 +35,8 @@ ORDINARY, HELD = 1, 2
 COLOURS = {"static": "0.62 0.62 0.66 1", "free": "0.30 0.55 0.85 1",
            "effector": "0.25 0.25 0.28 1", "robot": "0.95 0.65 0.15 0.35",
            "part": "0.85 0.35 0.25 1", "ghost": "0.1 0.8 0.3 0.5"}
+#: The largest picture the offscreen renderer draws (width, height; pixels).
+OFFSCREEN = (1600, 1200)
 #: The prefix of a ghost's geoms (where an object should have been).
 GHOST = "ghost_"
 
@@ -144,7 +146,7 @@ class _Writer:
                                sleep_tolerance=f"{settings.sleep_speed:g}")
         ET.SubElement(option, "flag", sleep="enable")
         visual = ET.SubElement(self.root, "visual")
-        ET.SubElement(visual, "global", offwidth="1600", offheight="1200")
+        ET.SubElement(visual, "global", offwidth=str(OFFSCREEN[0]), offheight=str(OFFSCREEN[1]))
         ET.SubElement(visual, "quality", shadowsize="4096")
         ET.SubElement(visual, "headlight", ambient="0.35 0.35 0.35", diffuse="0.5 0.5 0.5")
         self.asset = ET.SubElement(self.root, "asset")

@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 
 from kitcomp.errors import KitcompError
 from kitcomp.execution.physics.engine import load_mujoco
-from kitcomp.execution.physics.mjcf import GHOST, cell_mjcf
+from kitcomp.execution.physics.mjcf import GHOST, OFFSCREEN, cell_mjcf
 from kitcomp.execution.physics.roles import find_roles, floor_thickness
 from kitcomp.execution.physics.settings import Settings
 from kitcomp.model.knowledge import Knowledge
@@ -65,9 +65,11 @@ def render(scene: Scene, knowledge: Knowledge, *, highlight: Sequence[str] = (),
            view: View | None = None, size: tuple[int, int] = (1200, 800)) -> Picture:
     """A picture of `scene` (see the module docstring); `labels` (default: the highlighted
     objects and the ghosts) get anchors. NoRenderer where OpenGL cannot be had."""
+    width, height = size
+    if not (0 < width <= OFFSCREEN[0] and 0 < height <= OFFSCREEN[1]):
+        raise ValueError(f"a picture is at most {OFFSCREEN[0]} x {OFFSCREEN[1]} pixels")
     mj = load_mujoco("a 3-D picture")
     view = view or View()
-    width, height = size
     settings = Settings()
     floor = floor_thickness(scene, settings.wall)
     roles = find_roles(scene, knowledge, floor)

@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from kitcomp.execution.physics.mjcf import frame, local_size
 from kitcomp.geometry.shapes import Box, Cylinder, Mesh, Shape
-from kitcomp.model.scene import WORLD, Matrix4, Scene, SceneObject, Stamp
+from kitcomp.model.scene import WORLD, Matrix4, Scene, SceneObject
 
 #: The `source` of a snapshot the physics twin took.
 PHYSICS_SOURCE = "(physics twin)"
@@ -138,8 +138,3 @@ def scene_document(scene: Scene, description: str = "") -> dict[str, Any]:
     if scene.stamp is not None:
         doc["stamp"] = {"plan": scene.stamp.plan, "step": scene.stamp.step}
     return doc
-
-
-def stamped(scene: Scene, stamp: Stamp | None) -> Scene:
-    """`scene` with `stamp`."""
-    return replace(scene, stamp=stamp)
