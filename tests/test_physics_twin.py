@@ -402,3 +402,13 @@ def test_labels_are_spread_a_line_apart_within_the_picture() -> None:
     assert all(b - a >= 0.05 - 1e-12 for a, b in itertools.pairwise(out))
     assert out[0] >= 0.05 and out[-1] <= 0.95
     assert spread([0.1, 0.3], 0.05) == [0.1, 0.3]  # where they fit, where they were wanted
+
+
+def test_twin_settings_refuse_what_cannot_be_simulated() -> None:
+    from kitcomp.execution.physics import Settings
+
+    for bad, words in (({"speed": 0.0}, "speed must be"), ({"timestep": float("inf")}, "timestep"),
+                       ({"slip_factor": 1.0}, "more than 1")):
+        with pytest.raises(ValueError, match=words):
+            Settings(**bad)  # type: ignore[arg-type]
+    assert Settings(speed=1.0).speed == 1.0

@@ -27,10 +27,9 @@ class Settings:
     #: A joint move (MoveStraight false) goes up to this much above the highest object it
     #: could hit, across, and down (m): the twin has no arm and plans no collision-free path.
     clearance: float = 0.05
-    #: A cup holds up to this many times the weight of what it holds (the slip fault lowers it).
-    hold_factor: float = 1000.0
-    #: Slip: the cup holds only this many times the weight, so an acceleration of the tool
-    #: beyond (factor - 1) g lets the object go.
+    #: Slip (a fault; otherwise a grasp holds whatever the motion asks of it): the cup holds
+    #: only this many times the weight, so an acceleration of the tool beyond (factor - 1) g
+    #: lets the object go.
     slip_factor: float = 1.1
     #: At rest: no free body faster than this (m/s; rad/s over 10) for `rest_steps` steps.
     rest_speed: float = 0.002
@@ -48,5 +47,5 @@ class Settings:
             value = getattr(self, name)
             if not (isinstance(value, float) and value > 0.0 and value < float("inf")):
                 raise ValueError(f"twin setting {name} must be a finite number > 0")
-        if self.slip_factor <= 1.0 or self.hold_factor <= self.slip_factor:
-            raise ValueError("twin settings: 1 < slip_factor < hold_factor")
+        if not self.slip_factor > 1.0:
+            raise ValueError("twin setting slip_factor must be more than 1 (the weight)")
