@@ -7,6 +7,12 @@ from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
+from hypothesis import settings
+
+# The machine the tests run on is shared: a property's examples are judged by what they find,
+# never by how long one took (hypothesis's default 200 ms deadline fails them under load).
+settings.register_profile("kitcomp", deadline=None)
+settings.load_profile("kitcomp")
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "examples" / "a2b2c1"
