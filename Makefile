@@ -35,7 +35,7 @@ demo: install check-java
 	$(BIN)/kitcomp check-predicates examples/a2b2c1/scenes/90-failed-part-dropped.json \
 		--action "$(PUT_B)" --phase post --explain --plot build/a2b2c1/failed.png; \
 		test $$? -eq 1  # the failed step is reported as such
-	$(BIN)/kitcomp commands build/a2b2c1/plan.txt --scene examples/a2b2c1/scenes/00-initial.json \
+	$(BIN)/kitcomp commands build/a2b2c1/plan.txt --cell examples/a2b2c1 \
 		-o build/a2b2c1/program.xml > build/a2b2c1/commands.txt
 	tail -1 build/a2b2c1/commands.txt
 

@@ -153,12 +153,12 @@ def test_a_schema_that_is_no_schema_is_refused() -> None:
         owl.read_text(encoding="utf-8").splitlines(), start=1) if "<rdf:RDF" in text)
     refused(invoke(["check-models", "--xsd", owl]), owl, line,
             ("root element is <rdf:RDF>", "not an XML Schema"))
-    refused(invoke(["commands", PLAN, "--scene", SCENE, "--schema", owl]), owl, line,
-            ("not an XML Schema",))
+    refused(invoke(["commands", PLAN, "--cell", EXAMPLE, "--scene", SCENE, "--schema", owl]),
+            owl, line, ("not an XML Schema",))
 
 
 def test_the_crcl_schema_still_validates(tmp_path: Path) -> None:
-    result = invoke(["commands", PLAN, "--scene", SCENE, "--schema", CRCL,
+    result = invoke(["commands", PLAN, "--cell", EXAMPLE, "--scene", SCENE, "--schema", CRCL,
                      "-o", tmp_path / "program.xml"])
     assert result.exit_code == 0, result.stderr
     assert "valid against the schema" in result.stdout
@@ -171,7 +171,7 @@ def test_a_schema_over_the_size_limit_is_not_read(option: str, tmp_path: Path) -
         f.truncate(600 * 1024 * 1024)  # sparse: 600 MB that take no disk
     command, flag = option.split()
     argv = ["check-models", flag, huge] if command == "check-models" else [
-        "commands", PLAN, "--scene", SCENE, flag, huge]
+        "commands", PLAN, "--cell", EXAMPLE, "--scene", SCENE, flag, huge]
     refused(invoke(argv), huge, None, ("over the limit of 536870912",))
 
 

@@ -112,8 +112,8 @@ def _commands(tmp_path: Path) -> dict[str, tuple[list[object], Path, str]]:
         "simulate": (["simulate", EXAMPLE, "--scene", SCENE, "--plan", PLAN, "--steps", "2",
                       "-o", out], out, "plan.txt"),
         "convert": (["convert", EXAMPLE / "init.owl", "-o", out / "init.xml"], out, "init.xml"),
-        "commands": (["commands", PLAN, "--scene", SCENE, "-o", out / "program.xml"], out,
-                     "program.xml"),
+        "commands": (["commands", PLAN, "--cell", EXAMPLE, "--scene", SCENE,
+                      "-o", out / "program.xml"], out, "program.xml"),
     }
 
 

@@ -34,9 +34,10 @@ def _plan(tmp_path: Path, text: str) -> Path:
 def test_commands_refuses_an_ill_typed_step(tmp_path: Path) -> None:
     plan = _plan(tmp_path, ILL_TYPED)
     out = tmp_path / "out"
-    refused(invoke(["commands", plan, "--scene", SCENE, "-o", out / "program.xml"]), plan,
-            "line 1", ("argument 1 of attach-eff, tray_gripper_holder, is of type "
-                       "EndEffectorHolder, not Robot (?robot)",))
+    refused(invoke(["commands", plan, "--cell", EXAMPLE, "--scene", SCENE,
+                    "-o", out / "program.xml"]), plan, "line 1",
+            ("argument 1 of attach-eff, tray_gripper_holder, is of type "
+             "EndEffectorHolder, not Robot (?robot)",))
     nothing_in(out)
 
 

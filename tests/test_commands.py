@@ -19,8 +19,8 @@ CRCL_SCHEMA = ROOT / "tests" / "data" / "crcl" / "CRCLProgramInstance.xsd"
 
 def _program(runner: CliRunner, tmp_path: Path, *extra: str) -> tuple[str, bytes]:
     out = tmp_path / "program.xml"
-    result = runner.invoke(main, ["commands", str(PLAN), "--scene", str(SCENE), "-o", str(out),
-                                  *extra])
+    result = runner.invoke(main, ["commands", str(PLAN), "--cell", str(EXAMPLE), "--scene",
+                                  str(SCENE), "-o", str(out), *extra])
     assert result.exit_code == 0, result.output + result.stderr
     return result.output, out.read_bytes()
 
@@ -93,8 +93,8 @@ def test_vacuum_grasps_with_power_and_a_gripper_by_closing(
             o["class"] = "GripperEffector"
     scene = tmp_path / "gripper.json"
     scene.write_text(json.dumps(doc))
-    result = runner.invoke(main, ["commands", str(PLAN), "--scene", str(scene),
-                                  "-o", str(tmp_path / "g.xml")])
+    result = runner.invoke(main, ["commands", str(PLAN), "--cell", str(EXAMPLE), "--scene",
+                                  str(scene), "-o", str(tmp_path / "g.xml")])
     assert result.exit_code == 0, result.stderr
     assert settings((tmp_path / "g.xml").read_bytes())[:2] == ["0", "1"]
 
@@ -102,22 +102,24 @@ def test_vacuum_grasps_with_power_and_a_gripper_by_closing(
 def test_parts_go_into_the_kit_where_the_tray_was_put(runner: CliRunner, tmp_path: Path) -> None:
     output, _ = _program(runner, tmp_path)
     block = output.split("9 (put-part robot_1 part_b_1", 1)[1].split("\n10 ", 1)[0]
-    # the kit tray went to the work table's top (z 0.75), so the part goes down to 0.75 + 0.02
-    assert "MoveTo straight (-0.070, -0.050, 0.770)" in block
+    # the kit tray went to the work table's top (z 0.75), so the part goes down to 0.75 + 0.02,
+    # at the slot the kit design gives the first part B: (0, -0.05) on the tray
+    assert "MoveTo straight (0.000, -0.050, 0.770)" in block
 
 
 @pytest.mark.parametrize(("text", "words"), [
     ("1 (fly robot_1)\n", "no action 'fly'"),
     ("1 (put-kit-tray robot_1 kit_tray_1)\n", "takes 3 arguments"),
     ("1 (take-part robot_1 part_z_9 part_b_tray part_gripper work_table_1 kit_a2b2c1)\n",
-     "part_z_9 is not in the scene"),
+     "part_z_9 is not in the cell"),
     ("hello\n", "line 1: expected '(action arg ...)'"),
 ])
 def test_bad_plans_are_refused(runner: CliRunner, tmp_path: Path, text: str, words: str) -> None:
     plan = tmp_path / "plan.txt"
     plan.write_text(text)
     out = tmp_path / "program.xml"
-    result = runner.invoke(main, ["commands", str(plan), "--scene", str(SCENE), "-o", str(out)])
+    result = runner.invoke(main, ["commands", str(plan), "--cell", str(EXAMPLE), "--scene",
+                                  str(SCENE), "-o", str(out)])
     assert result.exit_code == 2
     assert words in result.stderr
     assert not out.exists()

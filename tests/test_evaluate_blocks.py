@@ -38,8 +38,9 @@ def test_blocked_listing_equals_whole_tables(knowledge: Knowledge,
     facts, looked = spatial_facts(whole)
     assert spatial_facts(blocked) == (facts, looked)
     predicates = {a.predicate for a in facts}
-    assert {"part-location-partstray", "robot-empty", "endeffector-location-endeffectorholder",
+    assert {"part-location-partstray", "endeffector-location-endeffectorholder",
             "robot-with-no-endeffector"} <= predicates
+    assert "robot-empty" not in predicates  # it wears no end effector: nothing to hold with
     parts = sum(o.cls == "Part" for o in whole.scene.objects)
     assert parts > 100
     # every part lies in its tray

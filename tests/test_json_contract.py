@@ -92,7 +92,7 @@ def test_check_predicates_and_relations(runner: CliRunner, tmp_path: Path) -> No
 
 
 def test_commands_and_simulate(runner: CliRunner, tmp_path: Path) -> None:
-    doc = _json(runner, ["commands", str(RUN / "plan.txt"), "--scene",
+    doc = _json(runner, ["commands", str(RUN / "plan.txt"), "--cell", str(EXAMPLE), "--scene",
                          str(SCENES / "00-initial.json"), "-o", str(tmp_path / "p.xml")])
     validate(doc, "commands")
     assert doc["steps"][0]["action"] == "attach-eff"

@@ -8,9 +8,9 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
+from kitcomp import load
 from kitcomp.cli import main
 from kitcomp.errors import PlanningError
-from kitcomp.loaders import load_cell_and_knowledge
 from kitcomp.model import Compiled, PlanStep
 from kitcomp.planning.justify import GOAL, Link, idle_steps, links
 from kitcomp.planning.plans import read_cell_plan
@@ -23,7 +23,7 @@ PLAN = Path(__file__).parent / "data" / "a2b2c1-plan.txt"
 
 @pytest.fixture(scope="module")
 def cell() -> tuple[Compiled, tuple[PlanStep, ...]]:
-    model, _ = load_cell_and_knowledge(EXAMPLE, [], None, None)
+    model = load(EXAMPLE)
     return model, tuple(read_cell_plan(PLAN, model))
 
 
@@ -70,7 +70,7 @@ def test_plan_explains_its_steps_and_stays_a_plan(tmp_path: Path) -> None:
     assert why[-1].endswith("for the goal")
     plan = tmp_path / "plan.txt"
     plan.write_text(result.stdout, encoding="utf-8")
-    model, _ = load_cell_and_knowledge(EXAMPLE, [], None, None)
+    model = load(EXAMPLE)
     assert len(read_cell_plan(plan, model)) == len(steps)
     doc = json.loads(runner.invoke(main, ["plan", str(EXAMPLE), "--explain-steps",
                                           "--json"]).stdout)

@@ -120,16 +120,16 @@ def test_a_planner_time_out_before_the_run_exits_4(runner: CliRunner, tmp_path: 
 
 def test_a_run_that_reaches_the_step_limit_stops_and_resumes(tmp_path: Path) -> None:
     """The step limit is a stop (resumable), not the end of the plan: the goal is not judged."""
+    from kitcomp import load_cell
     from kitcomp.execution.monitor import Snapshots, resume_run, start_run
     from kitcomp.execution.store import Store
-    from kitcomp.loaders import load_cell_and_knowledge
     from kitcomp.loaders.scene import read_scene
     from kitcomp.planning.plans import read_cell_plan
 
-    model, knowledge = load_cell_and_knowledge(EXAMPLE, [], None, None)
+    cell = load_cell(EXAMPLE)
+    model, knowledge = cell.compiled, cell.knowledge
     files = sorted(RUN.glob("0*.json"))
-    snapshots = Snapshots(files, lambda f: read_scene(f, knowledge.class_names()), knowledge,
-                          False)
+    snapshots = Snapshots(files, lambda f: read_scene(f, knowledge.class_names()))
     steps = read_cell_plan(RUN / "plan.txt", model)
 
     def no_planner(_: Compiled) -> PlanResult:

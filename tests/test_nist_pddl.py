@@ -104,12 +104,12 @@ def test_an_undefined_numeric_value_is_validated_by_kitcomp_instead(tmp_path: Pa
 
 def test_a_model_with_an_undefined_value_is_validated_by_kitcomp(
         monkeypatch: pytest.MonkeyPatch) -> None:
-    from kitcomp.perception.observe import load_cell
+    from kitcomp.perception.cell import load_cell
     from kitcomp.planning import refusals
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        model, _, _ = load_cell(None, SOAP, INIT, GOAL)
+        model = load_cell(None, SOAP, INIT, GOAL).compiled
     objects = tuple(sorted((*model.problem.objects,
                             KittingObject("spare_box", "LargeBoxWithKits", "spare_box")),
                            key=lambda o: o.name))

@@ -14,7 +14,7 @@ from kitcomp.cli import main
 from kitcomp.errors import ModelError
 from kitcomp.model import Atom, Comparison, Compiled, FunctionTerm, Literal
 from kitcomp.model.derivation import Origin
-from kitcomp.perception.observe import load_cell
+from kitcomp.perception.cell import load_cell
 
 from .conftest import ROOT, needs_java
 
@@ -29,8 +29,8 @@ CELL = [*map(str, SOAP), "--init", str(INIT), "--goal", str(GOAL)]
 def derived() -> tuple[Compiled, tuple[Origin, ...]]:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        compiled, _, origins = load_cell(None, SOAP, INIT, GOAL)
-    return compiled, origins
+        cell = load_cell(None, SOAP, INIT, GOAL)
+    return cell.compiled, cell.provenance.origins
 
 
 def test_the_objects_come_from_both_files(derived: tuple[Compiled, tuple[Origin, ...]]) -> None:
@@ -133,7 +133,7 @@ def _rules(tmp_path: Path, text: str) -> Path:
 
 
 def test_a_rule_file_kitcomp_cannot_read_names_its_line(tmp_path: Path) -> None:
-    from kitcomp.loaders.nist.rules import read_rules
+    from kitcomp.loaders.rules import read_rules
 
     path = _rules(tmp_path, "# a comment\npart-found-flag() = 1\n\nkit-exists(?k) :- \n")
     with pytest.raises(ModelError) as error:
@@ -143,7 +143,7 @@ def test_a_rule_file_kitcomp_cannot_read_names_its_line(tmp_path: Path) -> None:
 
 def test_a_rule_file_that_is_not_utf8_is_refused_not_damaged(tmp_path: Path) -> None:
     from kitcomp.errors import LoadError
-    from kitcomp.loaders.nist.rules import read_rules
+    from kitcomp.loaders.rules import read_rules
 
     path = tmp_path / "my.rules"
     path.write_bytes("# Pièce\npart-found-flag() = 1\n".encode("latin-1"))
@@ -153,7 +153,7 @@ def test_a_rule_file_that_is_not_utf8_is_refused_not_damaged(tmp_path: Path) -> 
 
 
 def test_a_rule_file_with_a_byte_order_mark_is_read(tmp_path: Path) -> None:
-    from kitcomp.loaders.nist.rules import read_rules
+    from kitcomp.loaders.rules import read_rules
 
     path = tmp_path / "my.rules"
     path.write_bytes("part-found-flag() = 1\n".encode("utf-8-sig"))
@@ -161,15 +161,15 @@ def test_a_rule_file_with_a_byte_order_mark_is_read(tmp_path: Path) -> None:
 
 
 def test_a_goal_with_nothing_to_achieve_is_refused(tmp_path: Path) -> None:
-    from kitcomp.loaders import load_cell_parts
-    from kitcomp.perception.observe import problem_from_geometry
+    from dataclasses import replace
+
+    from kitcomp.loaders import read_cell_files
+    from kitcomp.perception.cell import derive_problem
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        knowledge, cell = load_cell_parts(None, SOAP, INIT, INIT)
-    from dataclasses import replace
-
-    assert not isinstance(cell, Compiled)
-    no_goal_rules = tuple(r for r in cell.rules if r.kind != "goal")
+        files = read_cell_files(None, SOAP, INIT, INIT)
+    assert files.stated is None
+    no_goal_rules = tuple(r for r in files.rules if r.kind != "goal")
     with pytest.raises(ModelError, match="nothing to achieve"):
-        problem_from_geometry(knowledge, replace(cell, rules=no_goal_rules))
+        derive_problem(replace(files, rules=no_goal_rules))

@@ -170,13 +170,13 @@ def test_the_goal_geometry_shows_the_finished_kit() -> None:
     assert sum(ln.startswith("(part-has-physicalLocation-refObject-kit ") for ln in out) == 4
 
 
-def test_an_owl_file_without_a_workstation_is_refused(tmp_path: Path) -> None:
+def test_an_owl_file_without_geometry_is_refused(tmp_path: Path) -> None:
     path = tmp_path / "empty.owl"
     path.write_text("Ontology(<http://example.org/empty>)\n", encoding="utf-8")
     code, _, err = _run("check-predicates", str(path))
     assert code == 2
-    assert err[-1] == (f"kitcomp: {path}: an OWL scene holds one individual of class "
-                       "KittingWorkstation; this file holds 0")
+    assert err[-1] == (f"kitcomp: {path}: no object of this file has a PrimaryLocation: it "
+                       "describes no geometry")
 
 
 def _init_owl_with(tmp_path: Path, old: str, new: str) -> Path:

@@ -85,7 +85,8 @@ def test_quiet_silences_scene_and_convert_warnings_and_the_commands_summary(
         runner: CliRunner, tmp_path: Path) -> None:
     workstation = EXAMPLE / "workstation.xml"  # in no namespace: read with a warning
     plan = Path(__file__).parent / "data" / "a2b2c1-plan.txt"
-    args = ["commands", str(plan), "--scene", str(workstation), "-o", str(tmp_path / "p.xml")]
+    args = ["commands", str(plan), "--cell", str(EXAMPLE), "--scene", str(workstation),
+            "-o", str(tmp_path / "p.xml")]
     loud = runner.invoke(main, args)
     assert loud.exit_code == 0, loud.stderr
     assert "kitcomp: warning: " in loud.stderr

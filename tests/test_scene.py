@@ -303,11 +303,12 @@ def test_missing_pose_key(tmp_path: Path) -> None:
 
 
 def init_objects() -> dict[str, str]:
-    """name -> Kitting class of the physical individuals of examples/a2b2c1/init.owl."""
-    text = (EXAMPLE / "init.owl").read_text(encoding="utf-8")
-    found = re.findall(r'<Class abbreviatedIRI="kit:(\w+)"/><NamedIndividual '
-                       r'abbreviatedIRI="cell:(\w+)"/>', text)
-    return {name: cls for cls, name in found if cls not in ("StockKeepingUnit", "KitDesign")}
+    """name -> Kitting class of the objects examples/a2b2c1/init.owl poses."""
+    from kitcomp import load_cell
+
+    scene = load_cell(EXAMPLE).scene
+    assert scene is not None
+    return {o.name: o.cls for o in scene.objects}
 
 
 def scene_files() -> list[Path]:
@@ -326,8 +327,7 @@ def test_the_examples_ship() -> None:
 def test_examples_match_the_cell(path: Path) -> None:
     scene = read_scene(path, known_classes=kitting_classes())
     objects = {o.name: o.cls for o in scene.objects}
-    assert {n: objects.get(n) for n in init_objects()} == init_objects()
-    assert set(objects) - set(init_objects()) == {"parts_stand"}  # furniture not in the problem
+    assert objects == init_objects()
     assert scene.tolerance == 0.005
 
 

@@ -6,16 +6,17 @@ from pathlib import Path
 
 import pytest
 
-from kitcomp.execution.cell import Cell
+from kitcomp import load_cell
 from kitcomp.execution.fmea import diagnose
-from kitcomp.execution.twin import scene_json
-from kitcomp.loaders import load_knowledge
+from kitcomp.execution.kinematics import Kinematics
+from kitcomp.execution.twin import scene_json, start_scene
 from kitcomp.loaders.plan import parse_step
-from kitcomp.loaders.scene import parse_scene, read_scene
+from kitcomp.loaders.scene import parse_scene
+from kitcomp.model.cell import Cell
 from kitcomp.model.knowledge import Knowledge
 from kitcomp.perception.checks import action_literals, run_checks
 from kitcomp.perception.evaluate import Evaluator
-from kitcomp.planning.plans import read_plan, scene_objects
+from kitcomp.planning.plans import read_cell_plan
 
 from .conftest import EXAMPLE, needs_java
 
@@ -23,26 +24,32 @@ PLAN = Path(__file__).parent / "data" / "a2b2c1-plan.txt"
 
 
 @pytest.fixture(scope="module")
-def knowledge() -> Knowledge:
-    return load_knowledge()
+def cell() -> Cell:
+    return load_cell(EXAMPLE)
 
 
-def _plan(knowledge: Knowledge) -> tuple:
-    scene = read_scene(EXAMPLE / "scenes" / "00-initial.json", knowledge.class_names())
-    return read_plan(PLAN, knowledge.domain,
-                     scene_objects(knowledge.domain, knowledge.tree, scene))
+@pytest.fixture(scope="module")
+def knowledge(cell: Cell) -> Knowledge:
+    return cell.knowledge
 
 
-def _failures(knowledge: Knowledge, twin: Cell, text: str, phase: str) -> list[tuple]:
+def _plan(cell: Cell) -> tuple:
+    return read_cell_plan(PLAN, cell.compiled)
+
+
+def _twin(cell: Cell) -> Kinematics:
+    return Kinematics(cell, start_scene(cell))
+
+
+def _failures(knowledge: Knowledge, twin: Kinematics, text: str, phase: str) -> list[tuple]:
     literals = action_literals(knowledge, parse_step(text), phase)
     checks = run_checks(Evaluator(knowledge, twin.scene), literals, False)
     return [(c.predicate, c.args, c.expected) for c in checks if not c.ok]
 
 
-def test_every_step_of_the_plan_checks_out_in_the_twin(knowledge: Knowledge) -> None:
-    twin = Cell(read_scene(EXAMPLE / "scenes" / "00-initial.json", knowledge.class_names()),
-                knowledge)
-    for step in _plan(knowledge):
+def test_every_step_of_the_plan_checks_out_in_the_twin(cell: Cell, knowledge: Knowledge) -> None:
+    twin = _twin(cell)
+    for step in _plan(cell):
         text = " ".join((step.action, *step.args))
         assert _failures(knowledge, twin, text, "pre") == [], f"before {text}"
         twin.step(step)
@@ -53,10 +60,9 @@ def test_every_step_of_the_plan_checks_out_in_the_twin(knowledge: Knowledge) -> 
         assert ev.holds("part-location-kit", (part, "kit_a2b2c1")), part
 
 
-def test_a_dropped_part_is_detected_and_named(knowledge: Knowledge) -> None:
-    twin = Cell(read_scene(EXAMPLE / "scenes" / "00-initial.json", knowledge.class_names()),
-                knowledge)
-    steps = _plan(knowledge)
+def test_a_dropped_part_is_detected_and_named(cell: Cell, knowledge: Knowledge) -> None:
+    twin = _twin(cell)
+    steps = _plan(cell)
     for step in steps[:8]:
         twin.step(step)
     put = steps[8]
@@ -70,12 +76,11 @@ def test_a_dropped_part_is_detected_and_named(knowledge: Knowledge) -> None:
     assert [d.mode.name for d in diagnose(knowledge, step, "post", checks)] == ["part-dropped"]
 
 
-def test_snapshots_of_the_twin_read_back_the_same(knowledge: Knowledge) -> None:
+def test_snapshots_of_the_twin_read_back_the_same(cell: Cell) -> None:
     import json
 
-    twin = Cell(read_scene(EXAMPLE / "scenes" / "00-initial.json", knowledge.class_names()),
-                knowledge)
-    for step in _plan(knowledge)[:3]:
+    twin = _twin(cell)
+    for step in _plan(cell)[:3]:
         twin.step(step)
     again = parse_scene(json.dumps(scene_json(twin.scene)), "twin.json")
     for a, b in zip(twin.scene.objects, again.objects, strict=True):

@@ -131,7 +131,6 @@ def test_the_twin_keeps_what_owl_leaves_unknown_as_nil() -> None:
     text = (XML_CELL / "init.xml").read_text(encoding="utf-8")
     robot = text[text.index("<Name>robot_1</Name>"):]
     robot = robot[: robot.index("</Object>")]
-    assert '<PrimaryLocation xsi:nil="true"/>' in robot
     assert '<MaximumLoadWeight xsi:nil="true"/>' in robot
 
 

@@ -10,7 +10,7 @@ PDDL domain and problem files.
 
 from __future__ import annotations
 
-from kitcomp.api import emit_domain, emit_problem, load, write_pddl
+from kitcomp.api import emit_domain, emit_problem, load, load_cell, write_pddl
 from kitcomp.errors import KitcompError, LoadError, ModelError
 
 __all__ = [
@@ -20,6 +20,7 @@ __all__ = [
     "emit_domain",
     "emit_problem",
     "load",
+    "load_cell",
     "write_pddl",
 ]
 __version__ = "0.1.0"

@@ -1,4 +1,4 @@
-"""The small public API: load the files of a cell, emit PDDL text, write PDDL files."""
+"""The small public API: load a cell, emit PDDL text, write PDDL files."""
 
 from __future__ import annotations
 
@@ -6,6 +6,9 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from kitcomp.model import Compiled
+from kitcomp.perception.cell import load_cell
+
+__all__ = ["emit_domain", "emit_problem", "load", "load_cell", "write_pddl"]
 
 
 def load(
@@ -16,17 +19,17 @@ def load(
     goal: str | Path | None = None,
     trust: str = "declared",
 ) -> Compiled:
-    """Load ontologies and init/goal files into the typed model.
+    """Load ontologies and init/goal files into the typed model (the domain and problem of
+    `load_cell`, which says more).
 
     `cell` is a folder holding `init.*` and `goal.*` (e.g. examples/a2b2c1); `init` and `goal`
-    name the files directly. With no `ontologies`, the shipped Kitting and SOAP ontologies are used.
-    With NIST's SOAP ontology, whose init and goal files hold only geometry and data, the problem
-    is derived from them (`trust`: where a file's location types and its geometry disagree,
-    which wins: "declared" or "geometry"; see docs/nist.md).
+    name the files directly. With no `ontologies`, the shipped Kitting, SOAP and FMEA ontologies
+    are used. The problem's facts are what the files state and what their geometry implies; with
+    NIST's SOAP ontology, whose init and goal files hold only geometry and data, it is derived
+    from them (`trust`: where what a file declares and its geometry disagree, which wins:
+    "declared" or "geometry"; see docs/ontology.md and docs/nist.md).
     """
-    from kitcomp.perception.observe import load_cell
-
-    return load_cell(cell, list(ontologies), init, goal, trust)[0]
+    return load_cell(cell, ontologies=ontologies, init=init, goal=goal, trust=trust).compiled
 
 
 def emit_domain(model: Compiled) -> str:

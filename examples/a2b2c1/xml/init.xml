@@ -5,113 +5,593 @@
   <Name>kitting-problem</Name>
   <Object xsi:type="k:EndEffectorChangingStationType">
     <Name>changing_station_1</Name>
-    <PrimaryLocation xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>changing_station_1_location</Name>
+      <RefObjectName>kitting_workstation_1</RefObjectName>
+      <Point>
+        <Name>changing_station_1_point</Name>
+        <X>-0.9</X>
+        <Y>0</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>changing_station_1_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>changing_station_1_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
+    <InternalShape xsi:type="k:BoxyShapeType">
+      <Name>shape_changing_station_1</Name>
+      <Length>0.5</Length>
+      <Width>0.3</Width>
+      <Height>0.8</Height>
+      <HasTop>true</HasTop>
+    </InternalShape>
     <BaseName xsi:nil="true"/>
     <EndEffectorHolderName>part_gripper_holder</EndEffectorHolderName>
     <EndEffectorHolderName>tray_gripper_holder</EndEffectorHolderName>
   </Object>
   <Object xsi:type="k:LargeBoxWithEmptyKitTraysType">
     <Name>empty_kit_tray_supply</Name>
-    <PrimaryLocation xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>empty_kit_tray_supply_location</Name>
+      <RefObjectName>kitting_workstation_1</RefObjectName>
+      <Point>
+        <Name>empty_kit_tray_supply_point</Name>
+        <X>0.9</X>
+        <Y>-0.25</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>empty_kit_tray_supply_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>empty_kit_tray_supply_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
+    <InternalShape xsi:type="k:BoxyShapeType">
+      <Name>shape_empty_kit_tray_supply</Name>
+      <Length>0.4</Length>
+      <Width>0.3</Width>
+      <Height>0.2</Height>
+      <HasTop>false</HasTop>
+    </InternalShape>
     <LargeContainerName xsi:nil="true"/>
     <KitTrayName>kit_tray_1</KitTrayName>
   </Object>
   <Object xsi:type="k:LargeBoxWithKitsType">
     <Name>finished_kit_receiver</Name>
-    <PrimaryLocation xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>finished_kit_receiver_location</Name>
+      <RefObjectName>kitting_workstation_1</RefObjectName>
+      <Point>
+        <Name>finished_kit_receiver_point</Name>
+        <X>0.9</X>
+        <Y>0.3</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>finished_kit_receiver_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>finished_kit_receiver_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
+    <InternalShape xsi:type="k:BoxyShapeType">
+      <Name>shape_finished_kit_receiver</Name>
+      <Length>0.5</Length>
+      <Width>0.4</Width>
+      <Height>0.2</Height>
+      <HasTop>false</HasTop>
+    </InternalShape>
     <LargeContainerName xsi:nil="true"/>
     <KitDesignName xsi:nil="true"/>
     <Capacity xsi:nil="true"/>
   </Object>
   <Object xsi:type="k:KitType">
     <Name>kit_a2b2c1</Name>
-    <PrimaryLocation xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>kit_a2b2c1_location</Name>
+      <RefObjectName>kit_tray_1</RefObjectName>
+      <Point>
+        <Name>kit_a2b2c1_point</Name>
+        <X>0</X>
+        <Y>0</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>kit_a2b2c1_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>kit_a2b2c1_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
     <TrayName>kit_tray_1</TrayName>
     <DesignName>kit_design_a2b2c1</DesignName>
   </Object>
   <Object xsi:type="k:KitTrayType">
     <Name>kit_tray_1</Name>
-    <PrimaryLocation xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>kit_tray_1_location</Name>
+      <RefObjectName>empty_kit_tray_supply</RefObjectName>
+      <Point>
+        <Name>kit_tray_1_point</Name>
+        <X>0</X>
+        <Y>0</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>kit_tray_1_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>kit_tray_1_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
     <SkuName>sku_kit_tray</SkuName>
+  </Object>
+  <Object xsi:type="k:KittingWorkstationType">
+    <Name>kitting_workstation_1</Name>
+    <PrimaryLocation xsi:nil="true"/>
+    <AngleUnit xsi:nil="true"/>
+    <LengthUnit>meter</LengthUnit>
+    <WeightUnit xsi:nil="true"/>
+    <WorkTableName xsi:nil="true"/>
+    <RobotName xsi:nil="true"/>
   </Object>
   <Object xsi:type="k:PartType">
     <Name>part_a_1</Name>
-    <PrimaryLocation xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>part_a_1_location</Name>
+      <RefObjectName>part_a_tray</RefObjectName>
+      <Point>
+        <Name>part_a_1_point</Name>
+        <X>-0.105</X>
+        <Y>0</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>part_a_1_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>part_a_1_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
     <SkuName>sku_part_a</SkuName>
   </Object>
   <Object xsi:type="k:PartType">
     <Name>part_a_2</Name>
-    <PrimaryLocation xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>part_a_2_location</Name>
+      <RefObjectName>part_a_tray</RefObjectName>
+      <Point>
+        <Name>part_a_2_point</Name>
+        <X>-0.035</X>
+        <Y>0</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>part_a_2_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>part_a_2_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
     <SkuName>sku_part_a</SkuName>
   </Object>
   <Object xsi:type="k:PartType">
     <Name>part_a_3</Name>
-    <PrimaryLocation xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>part_a_3_location</Name>
+      <RefObjectName>part_a_tray</RefObjectName>
+      <Point>
+        <Name>part_a_3_point</Name>
+        <X>0.035</X>
+        <Y>0</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>part_a_3_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>part_a_3_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
     <SkuName>sku_part_a</SkuName>
   </Object>
   <Object xsi:type="k:PartType">
     <Name>part_a_4</Name>
-    <PrimaryLocation xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>part_a_4_location</Name>
+      <RefObjectName>part_a_tray</RefObjectName>
+      <Point>
+        <Name>part_a_4_point</Name>
+        <X>0.105</X>
+        <Y>0</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>part_a_4_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>part_a_4_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
     <SkuName>sku_part_a</SkuName>
   </Object>
   <Object xsi:type="k:PartsTrayType">
     <Name>part_a_tray</Name>
-    <PrimaryLocation xsi:nil="true"/>
-    <SkuName xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>part_a_tray_location</Name>
+      <RefObjectName>parts_stand</RefObjectName>
+      <Point>
+        <Name>part_a_tray_point</Name>
+        <X>-0.25</X>
+        <Y>0</Y>
+        <Z>0.7</Z>
+      </Point>
+      <XAxis>
+        <Name>part_a_tray_x_axis</Name>
+        <I>0</I>
+        <J>1</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>part_a_tray_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
+    <SkuName>sku_parts_tray</SkuName>
+    <PartSkuName>sku_part_a</PartSkuName>
   </Object>
   <Object xsi:type="k:PartType">
     <Name>part_b_1</Name>
-    <PrimaryLocation xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>part_b_1_location</Name>
+      <RefObjectName>part_b_tray</RefObjectName>
+      <Point>
+        <Name>part_b_1_point</Name>
+        <X>-0.105</X>
+        <Y>0</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>part_b_1_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>part_b_1_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
     <SkuName>sku_part_b</SkuName>
   </Object>
   <Object xsi:type="k:PartType">
     <Name>part_b_2</Name>
-    <PrimaryLocation xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>part_b_2_location</Name>
+      <RefObjectName>part_b_tray</RefObjectName>
+      <Point>
+        <Name>part_b_2_point</Name>
+        <X>-0.035</X>
+        <Y>0</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>part_b_2_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>part_b_2_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
     <SkuName>sku_part_b</SkuName>
   </Object>
   <Object xsi:type="k:PartType">
     <Name>part_b_3</Name>
-    <PrimaryLocation xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>part_b_3_location</Name>
+      <RefObjectName>part_b_tray</RefObjectName>
+      <Point>
+        <Name>part_b_3_point</Name>
+        <X>0.035</X>
+        <Y>0</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>part_b_3_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>part_b_3_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
     <SkuName>sku_part_b</SkuName>
   </Object>
   <Object xsi:type="k:PartType">
     <Name>part_b_4</Name>
-    <PrimaryLocation xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>part_b_4_location</Name>
+      <RefObjectName>part_b_tray</RefObjectName>
+      <Point>
+        <Name>part_b_4_point</Name>
+        <X>0.105</X>
+        <Y>0</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>part_b_4_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>part_b_4_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
     <SkuName>sku_part_b</SkuName>
   </Object>
   <Object xsi:type="k:PartsTrayType">
     <Name>part_b_tray</Name>
-    <PrimaryLocation xsi:nil="true"/>
-    <SkuName xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>part_b_tray_location</Name>
+      <RefObjectName>parts_stand</RefObjectName>
+      <Point>
+        <Name>part_b_tray_point</Name>
+        <X>0</X>
+        <Y>0</Y>
+        <Z>0.7</Z>
+      </Point>
+      <XAxis>
+        <Name>part_b_tray_x_axis</Name>
+        <I>0</I>
+        <J>1</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>part_b_tray_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
+    <SkuName>sku_parts_tray</SkuName>
+    <PartSkuName>sku_part_b</PartSkuName>
   </Object>
   <Object xsi:type="k:PartType">
     <Name>part_c_1</Name>
-    <PrimaryLocation xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>part_c_1_location</Name>
+      <RefObjectName>part_c_tray</RefObjectName>
+      <Point>
+        <Name>part_c_1_point</Name>
+        <X>-0.105</X>
+        <Y>0</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>part_c_1_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>part_c_1_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
     <SkuName>sku_part_c</SkuName>
   </Object>
   <Object xsi:type="k:PartType">
     <Name>part_c_2</Name>
-    <PrimaryLocation xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>part_c_2_location</Name>
+      <RefObjectName>part_c_tray</RefObjectName>
+      <Point>
+        <Name>part_c_2_point</Name>
+        <X>-0.035</X>
+        <Y>0</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>part_c_2_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>part_c_2_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
     <SkuName>sku_part_c</SkuName>
   </Object>
   <Object xsi:type="k:PartType">
     <Name>part_c_3</Name>
-    <PrimaryLocation xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>part_c_3_location</Name>
+      <RefObjectName>part_c_tray</RefObjectName>
+      <Point>
+        <Name>part_c_3_point</Name>
+        <X>0.035</X>
+        <Y>0</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>part_c_3_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>part_c_3_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
     <SkuName>sku_part_c</SkuName>
   </Object>
   <Object xsi:type="k:PartType">
     <Name>part_c_4</Name>
-    <PrimaryLocation xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>part_c_4_location</Name>
+      <RefObjectName>part_c_tray</RefObjectName>
+      <Point>
+        <Name>part_c_4_point</Name>
+        <X>0.105</X>
+        <Y>0</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>part_c_4_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>part_c_4_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
     <SkuName>sku_part_c</SkuName>
   </Object>
   <Object xsi:type="k:PartsTrayType">
     <Name>part_c_tray</Name>
-    <PrimaryLocation xsi:nil="true"/>
-    <SkuName xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>part_c_tray_location</Name>
+      <RefObjectName>parts_stand</RefObjectName>
+      <Point>
+        <Name>part_c_tray_point</Name>
+        <X>0.25</X>
+        <Y>0</Y>
+        <Z>0.7</Z>
+      </Point>
+      <XAxis>
+        <Name>part_c_tray_x_axis</Name>
+        <I>0</I>
+        <J>1</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>part_c_tray_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
+    <SkuName>sku_parts_tray</SkuName>
+    <PartSkuName>sku_part_c</PartSkuName>
   </Object>
   <Object xsi:type="k:VacuumEffectorSingleCupType">
     <Name>part_gripper</Name>
-    <PrimaryLocation xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>part_gripper_location</Name>
+      <RefObjectName>part_gripper_holder</RefObjectName>
+      <Point>
+        <Name>part_gripper_point</Name>
+        <X>0</X>
+        <Y>0</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>part_gripper_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>part_gripper_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
+    <InternalShape xsi:type="k:CylindricalShapeType">
+      <Name>shape_part_gripper</Name>
+      <Diameter>0.06</Diameter>
+      <Height>0.08</Height>
+      <HasTop>true</HasTop>
+    </InternalShape>
     <Weight xsi:nil="true"/>
     <MaximumLoadWeight xsi:nil="true"/>
     <CupDiameter xsi:nil="true"/>
@@ -119,18 +599,131 @@
   </Object>
   <Object xsi:type="k:EndEffectorHolderType">
     <Name>part_gripper_holder</Name>
-    <PrimaryLocation xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>part_gripper_holder_location</Name>
+      <RefObjectName>changing_station_1</RefObjectName>
+      <Point>
+        <Name>part_gripper_holder_point</Name>
+        <X>-0.1</X>
+        <Y>0</Y>
+        <Z>0.8</Z>
+      </Point>
+      <XAxis>
+        <Name>part_gripper_holder_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>part_gripper_holder_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
+    <InternalShape xsi:type="k:BoxyShapeType">
+      <Name>shape_part_gripper_holder</Name>
+      <Length>0.12</Length>
+      <Width>0.12</Width>
+      <Height>0.1</Height>
+      <HasTop>false</HasTop>
+    </InternalShape>
     <EndEffectorName>part_gripper</EndEffectorName>
+  </Object>
+  <!-- The stand the parts trays rest on. -->
+  <Object xsi:type="k:BoxyObjectType">
+    <Name>parts_stand</Name>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>parts_stand_location</Name>
+      <RefObjectName>kitting_workstation_1</RefObjectName>
+      <Point>
+        <Name>parts_stand_point</Name>
+        <X>0</X>
+        <Y>0.75</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>parts_stand_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>parts_stand_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
+    <Length>0.8</Length>
+    <Width>0.4</Width>
+    <Height>0.7</Height>
   </Object>
   <!-- The kitting robot. -->
   <Object xsi:type="k:RobotType">
     <Name>robot_1</Name>
-    <PrimaryLocation xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>robot_1_location</Name>
+      <RefObjectName>kitting_workstation_1</RefObjectName>
+      <Point>
+        <Name>robot_1_point</Name>
+        <X>0</X>
+        <Y>-0.2</Y>
+        <Z>1.2</Z>
+      </Point>
+      <XAxis>
+        <Name>robot_1_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>robot_1_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
+    <InternalShape xsi:type="k:BoxyShapeType">
+      <Name>shape_robot_1</Name>
+      <Length>0.12</Length>
+      <Width>0.12</Width>
+      <Height>0.2</Height>
+      <HasTop>true</HasTop>
+    </InternalShape>
     <MaximumLoadWeight xsi:nil="true"/>
   </Object>
   <Object xsi:type="k:VacuumEffectorMultiCupType">
     <Name>tray_gripper</Name>
-    <PrimaryLocation xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>tray_gripper_location</Name>
+      <RefObjectName>tray_gripper_holder</RefObjectName>
+      <Point>
+        <Name>tray_gripper_point</Name>
+        <X>0</X>
+        <Y>0</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>tray_gripper_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>tray_gripper_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
+    <InternalShape xsi:type="k:BoxyShapeType">
+      <Name>shape_tray_gripper</Name>
+      <Length>0.1</Length>
+      <Width>0.08</Width>
+      <Height>0.08</Height>
+      <HasTop>true</HasTop>
+    </InternalShape>
     <Weight xsi:nil="true"/>
     <MaximumLoadWeight xsi:nil="true"/>
     <CupDiameter xsi:nil="true"/>
@@ -140,40 +733,236 @@
   </Object>
   <Object xsi:type="k:EndEffectorHolderType">
     <Name>tray_gripper_holder</Name>
-    <PrimaryLocation xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>tray_gripper_holder_location</Name>
+      <RefObjectName>changing_station_1</RefObjectName>
+      <Point>
+        <Name>tray_gripper_holder_point</Name>
+        <X>0.1</X>
+        <Y>0</Y>
+        <Z>0.8</Z>
+      </Point>
+      <XAxis>
+        <Name>tray_gripper_holder_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>tray_gripper_holder_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
+    <InternalShape xsi:type="k:BoxyShapeType">
+      <Name>shape_tray_gripper_holder</Name>
+      <Length>0.12</Length>
+      <Width>0.12</Width>
+      <Height>0.1</Height>
+      <HasTop>false</HasTop>
+    </InternalShape>
     <EndEffectorName>tray_gripper</EndEffectorName>
   </Object>
   <!-- Where kits are built. -->
   <Object xsi:type="k:WorkTableType">
     <Name>work_table_1</Name>
-    <PrimaryLocation xsi:nil="true"/>
-    <Length xsi:nil="true"/>
-    <Width xsi:nil="true"/>
-    <Height xsi:nil="true"/>
+    <PrimaryLocation xsi:type="k:PoseOnlyLocationType">
+      <Name>work_table_1_location</Name>
+      <RefObjectName>kitting_workstation_1</RefObjectName>
+      <Point>
+        <Name>work_table_1_point</Name>
+        <X>0</X>
+        <Y>0</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>work_table_1_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>work_table_1_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PrimaryLocation>
+    <Length>1</Length>
+    <Width>0.8</Width>
+    <Height>0.75</Height>
   </Object>
   <DataThing xsi:type="k:KitDesignType">
     <Name>kit_design_a2b2c1</Name>
     <KitTraySkuName>sku_kit_tray</KitTraySkuName>
-    <PartRefAndPose xsi:nil="true"/>
+    <PartRefAndPose>
+      <Name>slot_a2b2c1_a_1</Name>
+      <SkuName>sku_part_a</SkuName>
+      <Point>
+        <Name>slot_a2b2c1_a_1_point</Name>
+        <X>-0.1</X>
+        <Y>-0.05</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>slot_a2b2c1_a_1_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>slot_a2b2c1_a_1_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PartRefAndPose>
+    <PartRefAndPose>
+      <Name>slot_a2b2c1_a_2</Name>
+      <SkuName>sku_part_a</SkuName>
+      <Point>
+        <Name>slot_a2b2c1_a_2_point</Name>
+        <X>-0.1</X>
+        <Y>0.05</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>slot_a2b2c1_a_2_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>slot_a2b2c1_a_2_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PartRefAndPose>
+    <PartRefAndPose>
+      <Name>slot_a2b2c1_b_1</Name>
+      <SkuName>sku_part_b</SkuName>
+      <Point>
+        <Name>slot_a2b2c1_b_1_point</Name>
+        <X>0</X>
+        <Y>-0.05</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>slot_a2b2c1_b_1_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>slot_a2b2c1_b_1_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PartRefAndPose>
+    <PartRefAndPose>
+      <Name>slot_a2b2c1_b_2</Name>
+      <SkuName>sku_part_b</SkuName>
+      <Point>
+        <Name>slot_a2b2c1_b_2_point</Name>
+        <X>0</X>
+        <Y>0.05</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>slot_a2b2c1_b_2_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>slot_a2b2c1_b_2_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PartRefAndPose>
+    <PartRefAndPose>
+      <Name>slot_a2b2c1_c_1</Name>
+      <SkuName>sku_part_c</SkuName>
+      <Point>
+        <Name>slot_a2b2c1_c_1_point</Name>
+        <X>0.1</X>
+        <Y>0</Y>
+        <Z>0</Z>
+      </Point>
+      <XAxis>
+        <Name>slot_a2b2c1_c_1_x_axis</Name>
+        <I>1</I>
+        <J>0</J>
+        <K>0</K>
+      </XAxis>
+      <ZAxis>
+        <Name>slot_a2b2c1_c_1_z_axis</Name>
+        <I>0</I>
+        <J>0</J>
+        <K>1</K>
+      </ZAxis>
+    </PartRefAndPose>
   </DataThing>
   <DataThing xsi:type="k:StockKeepingUnitType">
     <Name>sku_kit_tray</Name>
-    <Shape xsi:nil="true"/>
+    <Shape xsi:type="k:BoxyShapeType">
+      <Name>shape_sku_kit_tray</Name>
+      <Length>0.3</Length>
+      <Width>0.2</Width>
+      <Height>0.05</Height>
+      <HasTop>false</HasTop>
+    </Shape>
     <Weight xsi:nil="true"/>
+    <EndEffectorRefName>tray_gripper</EndEffectorRefName>
   </DataThing>
   <DataThing xsi:type="k:StockKeepingUnitType">
     <Name>sku_part_a</Name>
-    <Shape xsi:nil="true"/>
+    <Shape xsi:type="k:BoxyShapeType">
+      <Name>shape_sku_part_a</Name>
+      <Length>0.04</Length>
+      <Width>0.04</Width>
+      <Height>0.02</Height>
+      <HasTop>true</HasTop>
+    </Shape>
     <Weight xsi:nil="true"/>
+    <EndEffectorRefName>part_gripper</EndEffectorRefName>
   </DataThing>
   <DataThing xsi:type="k:StockKeepingUnitType">
     <Name>sku_part_b</Name>
-    <Shape xsi:nil="true"/>
+    <Shape xsi:type="k:BoxyShapeType">
+      <Name>shape_sku_part_b</Name>
+      <Length>0.04</Length>
+      <Width>0.04</Width>
+      <Height>0.02</Height>
+      <HasTop>true</HasTop>
+    </Shape>
     <Weight xsi:nil="true"/>
+    <EndEffectorRefName>part_gripper</EndEffectorRefName>
   </DataThing>
   <DataThing xsi:type="k:StockKeepingUnitType">
     <Name>sku_part_c</Name>
-    <Shape xsi:nil="true"/>
+    <Shape xsi:type="k:CylindricalShapeType">
+      <Name>shape_sku_part_c</Name>
+      <Diameter>0.04</Diameter>
+      <Height>0.03</Height>
+      <HasTop>true</HasTop>
+    </Shape>
+    <Weight xsi:nil="true"/>
+    <EndEffectorRefName>part_gripper</EndEffectorRefName>
+  </DataThing>
+  <DataThing xsi:type="k:StockKeepingUnitType">
+    <Name>sku_parts_tray</Name>
+    <Shape xsi:type="k:BoxyShapeType">
+      <Name>shape_sku_parts_tray</Name>
+      <Length>0.3</Length>
+      <Width>0.2</Width>
+      <Height>0.05</Height>
+      <HasTop>false</HasTop>
+    </Shape>
     <Weight xsi:nil="true"/>
   </DataThing>
   <Predicate>

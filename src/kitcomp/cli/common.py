@@ -17,6 +17,7 @@ import click
 from kitcomp.errors import KitcompError, KitcompWarning, LoadError
 
 if TYPE_CHECKING:
+    from kitcomp.model.cell import Cell
     from kitcomp.model.derivation import Origin
     from kitcomp.model.plan import PlanResult, PlanStep
     from kitcomp.model.problem import Compiled
@@ -243,6 +244,27 @@ INIT_OPTION = click.option("--init", "init", type=click.Path(path_type=Path),
 
 GOAL_OPTION = click.option("--goal", "goal", type=click.Path(path_type=Path),
                             help="Goal instance file.")
+
+
+def load_cell_for(paths: Sequence[Path], init: Path | None, goal: Path | None,
+                  scene: Path | None = None, trust: str = "declared") -> Cell:
+    """The cell of a command's CELL... (a cell folder, or ontology files) with --init/--goal;
+    `scene` (--scene) in place of its own geometry."""
+    from dataclasses import replace
+
+    from kitcomp.perception.cell import load_cell
+
+    cell, ontologies = split_paths(tuple(paths))
+    loaded = load_cell(cell, ontologies, init, goal, trust=trust, mesh_outside=mesh_outside())
+    if scene is not None:
+        loaded = replace(loaded, scene=read_scene_file(scene, loaded.knowledge.class_names()))
+    return loaded
+
+
+SCENE_OVERRIDE = click.option(
+    "--scene", type=click.Path(path_type=Path),
+    help="A scene snapshot (scene.json or workstation XML) to use instead of the cell's own "
+         "geometry.")
 
 
 def split_paths(paths: tuple[Path, ...]) -> tuple[Path | None, list[Path]]:

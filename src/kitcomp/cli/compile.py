@@ -16,6 +16,7 @@ from kitcomp.cli.common import (
     MESH_OPTION,
     TRUST_OPTION,
     echo_json,
+    mesh_outside,
     origin_lines,
     read_scene_file,
     reported,
@@ -57,14 +58,15 @@ def compile_command(paths: tuple[Path, ...], init: Path | None, goal: Path | Non
           --init examples/a2b2c1/init.owl --goal examples/a2b2c1/goal.owl -o out/
     """
     from kitcomp.api import write_pddl
-    from kitcomp.perception.observe import load_cell
+    from kitcomp.perception.cell import load_cell
 
     if keep_unseen and scene is None:
         raise KitcompError("--keep-unseen goes with --init-from-scene: it keeps the init file's "
                            "facts about objects the snapshot does not show")
     started = time.perf_counter()
     cell, ontologies = split_paths(paths)
-    model, knowledge, origins = load_cell(cell, ontologies, init, goal, trust)
+    loaded = load_cell(cell, ontologies, init, goal, trust=trust, mesh_outside=mesh_outside())
+    model, knowledge, origins = loaded.compiled, loaded.knowledge, loaded.provenance.origins
     counts: dict[str, Any] | None = None
     if scene is not None:
         from kitcomp.perception.evaluate import Evaluator

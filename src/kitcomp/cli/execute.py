@@ -10,16 +10,19 @@ from typing import TYPE_CHECKING, Any
 import click
 
 from kitcomp.cli.common import (
+    GOAL_OPTION,
+    INIT_OPTION,
     JSON_OPTION,
     MESH_OPTION,
+    SCENE_OVERRIDE,
+    TRUST_OPTION,
     Seconds,
     echo_json,
+    load_cell_for,
     load_plan,
     mesh_outside,
     planner_for,
-    read_scene_file,
     reported,
-    split_paths,
 )
 from kitcomp.cli.feedback import done, progress_shown
 from kitcomp.cli.render import report_table
@@ -27,14 +30,17 @@ from kitcomp.cli.report_page import report_html
 from kitcomp.errors import KitcompError, LoadError
 
 if TYPE_CHECKING:
+    from kitcomp.execution.monitor import Scenes
     from kitcomp.execution.records import StepRecord
+    from kitcomp.model.cell import Cell
     from kitcomp.model.knowledge import Knowledge
 
 
 @click.command("simulate")
 @click.argument("paths", nargs=-1, type=click.Path(path_type=Path))
-@click.option("--scene", type=click.Path(path_type=Path), required=True,
-              help="The initial snapshot of the cell.")
+@INIT_OPTION
+@GOAL_OPTION
+@SCENE_OVERRIDE
 @click.option("--plan", "plan_file", type=click.Path(path_type=Path),
               help="Run this plan (plan.txt or plan.json) instead of planning.")
 @click.option("--fail", "fail", metavar="STEP:drop",
@@ -44,35 +50,38 @@ if TYPE_CHECKING:
               help="Seconds the planner may run (without --plan).")
 @click.option("-o", "--out", "out", type=click.Path(path_type=Path), required=True,
               help="Folder for the snapshots (and plan.txt).")
+@TRUST_OPTION
 @JSON_OPTION
 @MESH_OPTION
 @reported
-def simulate_command(paths: tuple[Path, ...], scene: Path, plan_file: Path | None,
-                     fail: str | None, limit: int | None, timeout: float | None, out: Path,
+def simulate_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
+                     scene: Path | None, plan_file: Path | None, fail: str | None,
+                     limit: int | None, timeout: float | None, out: Path, trust: str,
                      as_json: bool) -> None:
-    """Dry-run a plan on a digital twin and write the snapshot after each step.
+    """Dry-run a plan on a digital twin of the cell and write the snapshot after each step.
+
+    CELL: a cell folder, or ontology files with --init and --goal, as for compile; the twin
+    starts from the cell's own geometry (--scene: another snapshot instead).
 
     Exit status: 0 simulated, 2 bad input; without --plan, 1 when the goal is proven
     unsolvable, 4 when the planner times out, 5 when it fails.
     """
     import json
 
-    from kitcomp.execution.twin import scene_json, simulate, twin_for
+    from kitcomp.execution.twin import scene_json, simulate, start_scene, twin_for
     from kitcomp.fileio import write_texts
-    from kitcomp.loaders import load_cell_and_knowledge
 
     if plan_file is not None and timeout is not None:
         raise KitcompError("--timeout is for the planner; with --plan nothing is planned")
-    cell, ontologies = split_paths(paths)
-    model, knowledge = load_cell_and_knowledge(cell, ontologies, None, None)
+    cell = load_cell_for(paths, init, goal, scene, trust)
+    model = cell.compiled
     steps = load_plan(plan_file, model, planner_for("enhsp", None, timeout))
     fail_step, failure = _parse_fail(fail)
     run_steps = len(steps) if limit is None else min(limit, len(steps))
     if fail is not None and not 1 <= fail_step <= run_steps:
         raise KitcompError(f"--fail {fail}: step {fail_step} is not one of the {run_steps} steps "
                            f"simulated (1 to {run_steps})")
-    start = read_scene_file(scene, knowledge.class_names())
-    twin = twin_for(start, knowledge, model.problem.init)
+    twin = twin_for(cell, start_scene(cell), model.problem.init)
     texts = {"000-initial.json": json.dumps(scene_json(twin.scene, "initial"), indent=1)}
     chosen = steps[:limit] if limit is not None else steps
     snapshots: list[dict[str, Any]] = []
@@ -111,12 +120,19 @@ MONITOR_EXIT = {"goal-reached": 0, "timeout": 4, "error": 5}
 
 @click.command("monitor")
 @click.argument("paths", nargs=-1, type=click.Path(path_type=Path))
-@click.option("--scenes", "scenes_dir", type=click.Path(path_type=Path), required=True,
+@INIT_OPTION
+@GOAL_OPTION
+@click.option("--scenes", "scenes_dir", type=click.Path(path_type=Path),
               help="Folder of snapshots in order: the initial one, then one after each step.")
+@click.option("--twin", is_flag=True,
+              help="Run the plan on the digital twin of the cell, step by step, from its own "
+                   "geometry (instead of a folder of snapshots).")
+@SCENE_OVERRIDE
 @click.option("--plan", "plan_file", type=click.Path(path_type=Path),
               help="Run this plan instead of planning first.")
 @click.option("--simulate", is_flag=True,
-              help="When the snapshots run out, go on with the digital twin's predictions.")
+              help="With --scenes: when the snapshots run out, go on with the digital twin's "
+                   "predictions.")
 @click.option("--resume", is_flag=True,
               help="Go on from the run kept in OUT/world.sqlite (a --plan must be its plan).")
 @click.option("--restart", is_flag=True,
@@ -126,13 +142,19 @@ MONITOR_EXIT = {"goal-reached": 0, "timeout": 4, "error": 5}
 @click.option("-o", "--out", "out", type=click.Path(path_type=Path), required=True,
               help="Folder for report.json, report.txt, report.html and the world model "
                    "world.sqlite.")
+@TRUST_OPTION
 @JSON_OPTION
 @MESH_OPTION
 @reported
-def monitor_command(paths: tuple[Path, ...], scenes_dir: Path, plan_file: Path | None,
-                    simulate: bool, resume: bool, restart: bool, timeout: float, out: Path,
-                    as_json: bool) -> None:
-    """Run a plan against snapshots: check before and after each step, name failures, recover.
+def monitor_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
+                    scenes_dir: Path | None, twin: bool, scene: Path | None,
+                    plan_file: Path | None, simulate: bool, resume: bool, restart: bool,
+                    timeout: float, out: Path, trust: str, as_json: bool) -> None:
+    """Run a plan on the cell: check before and after each step, name failures, recover.
+
+    CELL: a cell folder, or ontology files with --init and --goal, as for compile. The scenes
+    come from a folder of snapshots (--scenes) or from the digital twin of the cell (--twin),
+    which carries out each step from the cell's own geometry (--scene: another start).
 
     A failure mode's canned remedy is carried out next; where none exists the monitor re-plans
     from the snapshot. Exit status 0 when the goal is reached, 1 when the run stopped short
@@ -144,36 +166,34 @@ def monitor_command(paths: tuple[Path, ...], scenes_dir: Path, plan_file: Path |
     """
     import json
 
-    from kitcomp.execution.monitor import Snapshots, resume_run, start_run
+    from kitcomp.execution.monitor import resume_run, start_run
     from kitcomp.execution.store import Store
     from kitcomp.fileio import ensure_folder, write_texts
-    from kitcomp.loaders import load_cell_and_knowledge
-    from kitcomp.loaders.scene import read_scene
 
-    cell, ontologies = split_paths(paths)
-    model, knowledge = load_cell_and_knowledge(cell, ontologies, None, None)
-    if not scenes_dir.is_dir():
-        raise LoadError("not a folder of snapshots", str(scenes_dir))
-    files = sorted(p for p in scenes_dir.iterdir()
-                   if p.suffix == ".json" and p.name != "plan.json")
-    if not files:
-        raise LoadError("no snapshot (*.json) in this folder", str(scenes_dir))
-    classes, outside = knowledge.class_names(), mesh_outside()
-    snapshots = Snapshots(files, lambda f: read_scene(f, classes, mesh_outside=outside),
-                          knowledge, simulate)
+    if (scenes_dir is None) == (not twin):
+        raise KitcompError("give --scenes DIR (a folder of snapshots) or --twin (the digital "
+                           "twin of the cell), one of them")
+    if simulate and twin:
+        raise KitcompError("--simulate goes with --scenes: with --twin every scene is the "
+                           "twin's")
+    cell = load_cell_for(paths, init, goal, scene, trust)
+    model, knowledge = cell.compiled, cell.knowledge
+    scenes = _scenes(cell, scenes_dir, simulate)
+    classes = knowledge.class_names()
     planner = planner_for("enhsp", None, timeout)
     with progress_shown() as progress:
         if resume and not restart:
             given = load_plan(plan_file, model, planner) if plan_file is not None else None
             store = Store.open(out / "world.sqlite")
-            report = resume_run(model, knowledge, planner, snapshots, store, given,
+            report = resume_run(model, knowledge, planner, scenes, store, given,
                                 str(plan_file), progress)
         else:
             steps = load_plan(plan_file, model, planner)  # the whole plan, checked first
             store = Store.create(ensure_folder(out) / "world.sqlite")
-            report = start_run(model, knowledge, planner, snapshots, store, steps, progress)
+            report = start_run(model, knowledge, planner, scenes, store, steps, progress)
     table = report_table(report)
-    page = report_html(report, f"kitcomp monitor: {cell or 'cell'}",
+    name = " ".join(str(p) for p in paths) or str(init or "cell")
+    page = report_html(report, f"kitcomp monitor: {name}",
                        lambda r: _step_picture(r, knowledge, classes))
     write_texts(out, {"report.json": json.dumps(report.to_json(), indent=2) + "\n",
                       "report.txt": table, "report.html": page})
@@ -184,10 +204,31 @@ def monitor_command(paths: tuple[Path, ...], scenes_dir: Path, plan_file: Path |
     sys.exit(MONITOR_EXIT.get(report.status, 1))
 
 
+def _scenes(cell: Cell, scenes_dir: Path | None, simulate: bool) -> Scenes:
+    """The run's scenes: the twin's, or a folder of snapshots (then the twin's, `simulate`)."""
+    from kitcomp.execution.monitor import Snapshots
+    from kitcomp.execution.twin import Twin
+    from kitcomp.loaders.scene import read_scene
+
+    if scenes_dir is None:
+        return Twin(cell)
+    if not scenes_dir.is_dir():
+        raise LoadError("not a folder of snapshots", str(scenes_dir))
+    files = sorted(p for p in scenes_dir.iterdir()
+                   if p.suffix == ".json" and p.name != "plan.json")
+    if not files:
+        raise LoadError("no snapshot (*.json) in this folder", str(scenes_dir))
+    classes, outside = cell.knowledge.class_names(), mesh_outside()
+    snapshots = Snapshots(files, lambda f: read_scene(f, classes, mesh_outside=outside))
+    if simulate:
+        snapshots.then = Twin(cell, snapshots.first())
+    return snapshots
+
+
 def _step_picture(record: StepRecord, knowledge: Knowledge, classes: set[str]
                   ) -> tuple[bytes | None, str]:
     """The picture of a failed step on the scene it failed on, and what failed."""
-    from kitcomp.execution.monitor import TWIN_SOURCE
+    from kitcomp.execution.twin import TWIN_SOURCE
     from kitcomp.loaders.scene import read_scene
     from kitcomp.perception.checks import action_literals, run_checks
     from kitcomp.perception.evaluate import Evaluator
@@ -209,35 +250,44 @@ def _step_picture(record: StepRecord, knowledge: Knowledge, classes: set[str]
 
 @click.command("commands")
 @click.argument("plan_file", metavar="PLAN", type=click.Path(path_type=Path))
-@click.option("--scene", type=click.Path(path_type=Path), required=True,
-              help="Scene snapshot with the poses of the cell's objects.")
+@click.option("--cell", "paths", multiple=True, type=click.Path(path_type=Path),
+              help="The cell: a cell folder, or an ontology file (repeatable) with --init and "
+                   "--goal, as compile takes them.")
+@INIT_OPTION
+@GOAL_OPTION
+@SCENE_OVERRIDE
 @click.option("-o", "--out", "out", type=click.Path(path_type=Path),
               help="Write the CRCL program (XML) here.")
 @click.option("--schema", type=click.Path(path_type=Path),
               help="Validate the program against this CRCL schema (CRCLProgramInstance.xsd).")
-@click.option("--ontology", "ontologies", multiple=True, type=click.Path(path_type=Path),
-              help="Ontology file (repeatable; default: the shipped ones).")
+@TRUST_OPTION
 @JSON_OPTION
 @MESH_OPTION
 @reported
-def commands_command(plan_file: Path, scene: Path, out: Path | None, schema: Path | None,
-                     ontologies: tuple[Path, ...], as_json: bool) -> None:
+def commands_command(plan_file: Path, paths: tuple[Path, ...], init: Path | None,
+                     goal: Path | None, scene: Path | None, out: Path | None,
+                     schema: Path | None, trust: str, as_json: bool) -> None:
     """Turn a plan (plan.txt or plan.json) into robot commands: a CRCL program.
 
-    Each action becomes the motions and gripper or tool-changer commands of its robot primitive
-    (soap:hasAction_Primitive), at the poses of the scene.
+    Each action becomes the motions, grasps, tool changes, dwells and signals of its robot
+    primitive (soap:hasAction_Primitive), at the poses of the cell's own geometry (--scene:
+    another snapshot's).
+
+    \b
+      kitcomp commands plan.txt --cell examples/a2b2c1 -o program.xml
+      kitcomp commands plan.txt --cell soapInstances.owl --init init.owl --goal goal.owl
     """
     from kitcomp.execution.commands import describe, plan_commands
     from kitcomp.execution.crcl import program_xml, validate_program
     from kitcomp.fileio import write_bytes
-    from kitcomp.loaders import load_knowledge
-    from kitcomp.planning.plans import read_plan, scene_objects
+    from kitcomp.planning.plans import read_cell_plan
 
-    knowledge = load_knowledge(ontologies)
-    snapshot = read_scene_file(scene, knowledge.class_names())
-    steps = read_plan(plan_file, knowledge.domain,
-                      scene_objects(knowledge.domain, knowledge.tree, snapshot))
-    commands = plan_commands(steps, snapshot, knowledge)
+    if not paths and init is None and goal is None:
+        raise KitcompError("give the cell: --cell FOLDER, or --cell ONTOLOGY... with --init "
+                           "and --goal")
+    cell = load_cell_for(paths, init, goal, scene, trust)
+    steps = read_cell_plan(plan_file, cell.compiled)
+    commands = plan_commands(steps, cell)
     xml = program_xml(commands)
     if schema is not None:
         errors = validate_program(xml, schema)

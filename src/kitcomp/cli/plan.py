@@ -105,13 +105,14 @@ def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
                                         timeout, validator=validator)  # type: ignore[arg-type]
         model = None
     else:
-        from kitcomp.perception.observe import load_cell
+        from kitcomp.perception.cell import load_cell
 
         started = time.perf_counter()
         cell, ontologies = split_paths(paths)
         with progress_shown() as progress:
             progress("compiling", None, None)
-            model, _, origins = load_cell(cell, ontologies, init, goal, trust)
+            loaded = load_cell(cell, ontologies, init, goal, trust=trust)
+            model, origins = loaded.compiled, loaded.provenance.origins
             compile_seconds = time.perf_counter() - started
             if explain_init and not as_json:
                 for line in origin_lines(origins):

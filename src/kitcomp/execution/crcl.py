@@ -41,6 +41,10 @@ def _middle(root: object, command: Command, command_id: int) -> None:
         etree.SubElement(node, "Setting").text = _number(command.setting)
     elif command.kind == "Message":
         etree.SubElement(node, "Message").text = command.text
+    elif command.kind == "Dwell" and command.seconds is not None:
+        etree.SubElement(node, "DwellTime").text = _number(command.seconds)
+    elif command.kind == "RunProgram":
+        etree.SubElement(node, "ProgramText").text = command.text
     elif command.kind == "SetLengthUnits":
         etree.SubElement(node, "UnitName").text = command.text
 

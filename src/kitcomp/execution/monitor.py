@@ -14,12 +14,13 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import replace
 from pathlib import Path
+from typing import Protocol
 
 from kitcomp.errors import KitcompError
 from kitcomp.execution.fmea import diagnose
 from kitcomp.execution.records import SNAPSHOT, TWIN, PhaseRecord, Report, StepRecord
 from kitcomp.execution.store import Checkpoint, Store
-from kitcomp.execution.twin import twin_for
+from kitcomp.execution.twin import TWIN_SOURCE
 from kitcomp.model import Comparison, Compiled, Domain
 from kitcomp.model.knowledge import Knowledge
 from kitcomp.model.plan import PlanResult, PlanStep
@@ -32,6 +33,16 @@ from kitcomp.progress import Progress, silent
 
 Planner = Callable[[Compiled], PlanResult]
 SceneSource = Callable[[int, Scene, PlanStep, "State"], Scene | None]
+
+
+class Scenes(Protocol):
+    """Where a run's scenes come from: the first one, then one after each step (None: not yet);
+    a folder of snapshots (`Snapshots`) or the digital twin (kitcomp.execution.twin.Twin)."""
+
+    def first(self, k: int = 0) -> Scene: ...
+
+    def __call__(self, k: int, current: Scene, step: PlanStep, state: State) -> Scene | None:
+        ...
 
 
 def _failed(checks: list[Check]) -> list[dict[str, object]]:
@@ -47,8 +58,6 @@ def _phase(scene: Scene, checks: list[Check]) -> PhaseRecord:
 #: The most steps one run carries out (remedies and re-planned steps included): recoveries that
 #: do not converge stop there, and `--resume` goes on from the step reached.
 MAX_STEPS = 10_000
-#: The `source` of a scene the digital twin predicted (no snapshot was there).
-TWIN_SOURCE = "(digital twin)"
 
 
 class Monitor:
@@ -211,12 +220,12 @@ def initial_state(model: Compiled) -> State:
 
 
 class Snapshots:
-    """The snapshots of a run, in order; with `simulate`, the twin's predictions after them."""
+    """The snapshots of a run, in order; with `then`, the scenes it gives after them (the
+    digital twin's predictions)."""
 
     def __init__(self, files: Sequence[Path], read: Callable[[Path], Scene],
-                 knowledge: Knowledge, simulate: bool) -> None:
-        self.files, self.read = list(files), read
-        self.knowledge, self.simulate = knowledge, simulate
+                 then: SceneSource | None = None) -> None:
+        self.files, self.read, self.then = list(files), read, then
 
     def first(self, k: int = 0) -> Scene:
         """Snapshot `k` (the last one when there are fewer)."""
@@ -225,14 +234,10 @@ class Snapshots:
     def __call__(self, k: int, current: Scene, step: PlanStep, state: State) -> Scene | None:
         if k < len(self.files):
             return self.read(self.files[k])
-        if not self.simulate:
-            return None
-        twin = twin_for(current, self.knowledge, state.atoms)
-        twin.step(step)
-        return replace(twin.scene, source=TWIN_SOURCE)
+        return self.then(k, current, step, state) if self.then is not None else None
 
 
-def start_run(model: Compiled, knowledge: Knowledge, planner: Planner, snapshots: Snapshots,
+def start_run(model: Compiled, knowledge: Knowledge, planner: Planner, snapshots: Scenes,
               store: Store, steps: Sequence[PlanStep], progress: Progress = silent, *,
               max_steps: int = MAX_STEPS) -> Report:
     """A new run of `steps` (checked against the cell before) from the first snapshot."""
@@ -240,7 +245,7 @@ def start_run(model: Compiled, knowledge: Knowledge, planner: Planner, snapshots
     return monitor.run(steps, snapshots.first(), initial_state(model))
 
 
-def resume_run(model: Compiled, knowledge: Knowledge, planner: Planner, snapshots: Snapshots,
+def resume_run(model: Compiled, knowledge: Knowledge, planner: Planner, snapshots: Scenes,
                store: Store, given: Sequence[PlanStep] | None, given_source: str = "",
                progress: Progress = silent, *, max_steps: int = MAX_STEPS) -> Report:
     """Go on with the run kept in `store`. `given`: the plan the user named again, which must

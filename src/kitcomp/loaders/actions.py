@@ -8,6 +8,7 @@ from kitcomp.errors import ModelError
 from kitcomp.loaders import occurrences as occ
 from kitcomp.loaders import vocab as v
 from kitcomp.loaders.graph import Graph, Lit, local_name
+from kitcomp.loaders.primitives import resolve
 from kitcomp.loaders.schema import Schema, comment_of
 from kitcomp.model import (
     Action,
@@ -18,7 +19,7 @@ from kitcomp.model import (
     NumericEffect,
     Parameter,
 )
-from kitcomp.model.primitive import KINDS, Primitive
+from kitcomp.model.primitive import Primitive, Repertoire
 from kitcomp.model.soap import UPDATES, condition_key, effect_key
 
 Negatives = dict[tuple[str, str], list[str]]
@@ -44,14 +45,15 @@ def negative_assertions(graph: Graph) -> Negatives:
     return dict(found)
 
 
-def read_domain(schema: Schema, name: str) -> Domain:
-    """The planning domain: every soap:Action, the kinds, and the types they use."""
+def read_domain(schema: Schema, name: str, repertoire: Repertoire) -> Domain:
+    """The planning domain: every soap:Action, the kinds, and the types they use; each action's
+    primitive checked against the primitive kinds of `repertoire`."""
     graph = schema.graph
     negatives = negative_assertions(graph)
     action_iris = sorted(set(graph.instances(v.ACTION)))
     if not action_iris:
         raise ModelError("no individual of soap:Action; nothing to plan with", graph.source)
-    actions = [read_action(schema, iri, negatives) for iri in action_iris]
+    actions = [read_action(schema, iri, negatives, repertoire) for iri in action_iris]
     _unique([a.name for a in actions], action_iris, graph, "action")
     used = {t for kind in (*schema.predicates.values(), *schema.functions.values())
             for t in kind.param_types}
@@ -135,7 +137,8 @@ def parameter_table(schema: Schema, action: str,
     return {p: occ.Binding(_variable(action, p), t) for t, p in pairs}
 
 
-def read_action(schema: Schema, iri: str, negatives: Negatives) -> Action:
+def read_action(schema: Schema, iri: str, negatives: Negatives,
+                repertoire: Repertoire) -> Action:
     """One soap:Action as a model Action."""
     graph = schema.graph
     params = _parameters(schema, iri)
@@ -166,7 +169,7 @@ def read_action(schema: Schema, iri: str, negatives: Negatives) -> Action:
             effect=tuple(sorted(set(effects), key=effect_key)),
             iri=iri,
             comment=schema.comments.get(iri) or comment_of(graph, iri),
-            primitive=_primitive(graph, iri, {table[p].name for _, p in params}),
+            primitive=_primitive(graph, iri, {table[p].name for _, p in params}, repertoire),
             unobservable=_unobservable(schema, (pre, eff), negatives, table, role),
         )
     except ValueError as e:
@@ -190,22 +193,16 @@ def _unobservable(
     return tuple(sorted(found))
 
 
-def _primitive(graph: Graph, iri: str, variables: set[str]) -> Primitive:
+def _primitive(graph: Graph, iri: str, variables: set[str],
+               repertoire: Repertoire) -> Primitive:
     values = [" ".join(str(o.value).split()) for o in graph.objects(iri, v.ACTION_PRIMITIVE)
               if isinstance(o, Lit)]
+    if len(values) > 1:
+        raise ModelError(f"{len(values)} hasAction_Primitive values; at most 1",
+                         occ.where(graph, iri))
     if not values:
         return Primitive()
-    try:
-        if len(values) > 1:
-            raise ValueError("more than one")
-        primitive = Primitive.parse(values[0])
-        if primitive.parameter and primitive.parameter not in variables:
-            raise ValueError("not a parameter")
-    except ValueError:
-        raise ModelError(f"hasAction_Primitive {values[0]!r} must be one of "
-                         f"{', '.join(KINDS)} followed by one of the action's parameters "
-                         "(or just 'none')", occ.where(graph, iri)) from None
-    return primitive
+    return resolve(values[0], repertoire, dict.fromkeys(variables, ""), occ.where(graph, iri))
 
 
 def _only_known(graph: Graph, node: str, allowed: set[str], label: str) -> None:

@@ -98,12 +98,16 @@ def _references(schema: Schema, graph: Graph, table: dict[str, occ.Binding]) -> 
 def _objects(
     schema: Schema, domain: Domain, graph: Graph, table: dict[str, occ.Binding]
 ) -> list[KittingObject]:
-    """The individuals whose class is a domain type or below one, typed by that domain type."""
+    """The individuals whose class is a type an action, predicate or function names, or below
+    one, typed by the nearest domain type (a stand the parts trays rest on, a BoxyObject, is part
+    of the cell's geometry, not of its problem)."""
     domain_types = {t.iri for t in domain.types}
+    named = domain.named_types()
     found = []
     for iri, binding in table.items():
-        pddl_type = next((a for a in schema.ancestors(binding.type_iri) if a in domain_types), None)
-        if pddl_type is not None:
+        chain = schema.ancestors(binding.type_iri)
+        pddl_type = next((a for a in chain if a in domain_types), None)
+        if pddl_type is not None and named.intersection(local_name(c) for c in chain):
             found.append(KittingObject(binding.name, local_name(pddl_type), iri))
     return found
 

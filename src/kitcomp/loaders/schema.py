@@ -8,6 +8,7 @@ from kitcomp.errors import ModelError
 from kitcomp.loaders import vocab as v
 from kitcomp.loaders.graph import Graph, Lit, is_blank, local_name
 from kitcomp.model import FunctionDef, KittingClass, PredicateDef
+from kitcomp.model.knowledge import Dialect
 
 
 @dataclass(frozen=True)
@@ -30,8 +31,8 @@ class Schema:
     predicates: dict[str, Kind]
     functions: dict[str, Kind]
     graph: Graph
-    #: Whose SOAP vocabulary the files use: "kitcomp" (soap.owl) or "nist" (NIST's soapClasses).
-    dialect: str = "kitcomp"
+    #: Whose SOAP vocabulary the files use.
+    dialect: Dialect = Dialect.KITCOMP
     _ancestors: dict[str, tuple[str, ...]] = field(default_factory=dict, repr=False)
     _ancestor_sets: dict[str, frozenset[str]] = field(default_factory=dict, repr=False)
 
@@ -93,7 +94,7 @@ def comment_of(graph: Graph, iri: str) -> str:
 
 
 def read_schema(graph: Graph, roots: tuple[str, ...] = v.KITTING_ROOTS,
-                dialect: str = "kitcomp") -> Schema:
+                dialect: Dialect = Dialect.KITCOMP) -> Schema:
     """Classes, the Kitting tree (under `roots`) and the SOAP kinds of the ontology graph."""
     parents = _parents(graph)
     comments = {c: comment_of(graph, c) for c in parents}

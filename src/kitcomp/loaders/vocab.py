@@ -18,8 +18,11 @@ EFFECT = SOAP + "Effect"
 PREDICATE = SOAP + "Predicate"
 FUNCTION = SOAP + "Function"
 FUNCTION_BOOL = SOAP + "FunctionBool"
+PRIMITIVE_KIND = SOAP + "PrimitiveKind"
+PRIMITIVE_PARAMETER_CLASS = SOAP + "PrimitiveParameter"
 #: The SOAP classes; they sit under DataThing (seed 4.2.1) but are not Kitting classes.
-SOAP_CLASSES = (ACTION, PARAMETER_LIST, PRECONDITION, EFFECT, PREDICATE, FUNCTION, FUNCTION_BOOL)
+SOAP_CLASSES = (ACTION, PARAMETER_LIST, PRECONDITION, EFFECT, PREDICATE, FUNCTION, FUNCTION_BOOL,
+                PRIMITIVE_KIND, PRIMITIVE_PARAMETER_CLASS)
 
 HAS_PARAMETER_LIST = SOAP + "hasAction_ParameterList"
 HAS_PRECONDITION = SOAP + "hasAction_Precondition"
@@ -28,6 +31,12 @@ HAS_PARAMETER = SOAP + "hasParameterList_Parameter"
 PARAMETER_POSITION = SOAP + "hasParameter_Position"
 ACTION_PRIMITIVE = SOAP + "hasAction_Primitive"
 NOT_OBSERVABLE = SOAP + "isNotObservable"
+PRIMITIVE_OPERATION = SOAP + "hasPrimitiveKind_Operation"
+PRIMITIVE_PARAMETER = SOAP + "hasPrimitiveKind_Parameter"
+PRIMITIVE_PARAMETER_POSITION = SOAP + "hasPrimitiveParameter_Position"
+PRIMITIVE_PARAMETER_KIND = SOAP + "hasPrimitiveParameter_Kind"
+#: On a Kitting class: what is placed on its objects goes in (docs/ontology.md).
+IS_CONTAINER = KIT + "isContainer"
 
 PRE_PREDICATE = SOAP + "hasPrecondition_Predicate"
 PRE_FUNCTION_BOOL = SOAP + "hasPrecondition_FunctionBool"

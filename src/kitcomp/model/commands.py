@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 KINDS = ("InitCanon", "EndCanon", "SetLengthUnits", "Message", "MoveTo", "SetEndEffector",
-         "CloseToolChanger", "OpenToolChanger")
+         "CloseToolChanger", "OpenToolChanger", "Dwell", "RunProgram")
 
 Vec3 = tuple[float, float, float]
 
@@ -29,6 +29,8 @@ class Command:
     straight: bool = False
     setting: float | None = None
     text: str = ""
+    #: A Dwell's time, in seconds.
+    seconds: float | None = None
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
@@ -38,3 +40,7 @@ class Command:
         if self.kind == "SetEndEffector" and (self.setting is None or
                                               not 0.0 <= self.setting <= 1.0):
             raise ValueError("a SetEndEffector needs a setting from 0 to 1")
+        if self.kind == "Dwell" and (self.seconds is None or not 0.0 <= self.seconds < 1e9):
+            raise ValueError("a Dwell needs a number of seconds, at least 0")
+        if self.kind == "RunProgram" and not self.text:
+            raise ValueError("a RunProgram needs its program text")

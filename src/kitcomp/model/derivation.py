@@ -12,8 +12,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from kitcomp.model.scene import Scene
-
 KINDS = ("fact", "count", "value", "goal")
 SOURCES = ("init", "goal")
 
@@ -79,16 +77,3 @@ class Origin:
 
     item: str
     source: str
-
-
-@dataclass(frozen=True)
-class GeometryCell:
-    """A cell whose init and goal files hold geometry and data only: their scenes, what they
-    state, and the rules that derive the rest of the problem."""
-
-    init: Scene
-    goal: Scene
-    init_facts: Instances
-    goal_facts: Instances
-    rules: tuple[Rule, ...]
-    rules_source: str

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import enum
 from dataclasses import dataclass, field
 
 from kitcomp.model.classes import ClassTree
@@ -9,6 +10,15 @@ from kitcomp.model.fmea import FailureMode
 from kitcomp.model.kitting import KittingClass
 from kitcomp.model.soap import Domain
 from kitcomp.model.spatial import SpatialModel
+
+
+class Dialect(enum.Enum):
+    """Whose SOAP vocabulary a set of ontology files uses, told once by their namespaces."""
+
+    #: kitcomp's own (ontologies/soap.owl): init and goal files may state their facts.
+    KITCOMP = "kitcomp"
+    #: NIST's (soapClasses.owl, soapInstances.owl): the problem is derived from the geometry.
+    NIST = "nist"
 
 
 @dataclass(frozen=True)
@@ -19,8 +29,8 @@ class Knowledge:
     spatial: SpatialModel
     classes: tuple[KittingClass, ...]
     failure_modes: tuple[FailureMode, ...] = ()
-    #: Whose SOAP vocabulary the ontologies use: "kitcomp" (soap.owl) or "nist" (NIST's).
-    dialect: str = "kitcomp"
+    #: Whose SOAP vocabulary the ontologies use.
+    dialect: Dialect = Dialect.KITCOMP
     tree: ClassTree = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:

@@ -247,6 +247,13 @@ class Domain:
         """The action called `name`, or None."""
         return self._actions.get(name)
 
+    def named_types(self) -> frozenset[str]:
+        """The types an action parameter, a predicate or a function names: an individual of one
+        of them (or of a class below) is an object of a problem, others are not."""
+        return frozenset({p.type for a in self.actions for p in a.parameters}
+                         | {t for p in self.predicates for t in p.params}
+                         | {t for f in self.functions for t in f.params})
+
     def ancestors(self, type_name: str) -> tuple[str, ...]:
         """`type_name` and its superclasses, nearest first."""
         return self.tree.ancestors(type_name)

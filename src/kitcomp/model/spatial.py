@@ -4,10 +4,10 @@ A formula is evaluated on an ordered pair of scene objects (a, b). `Shift` moves
 `converse` to (b, a); `everyOtherAsFirst` / `someOtherAsFirst` to (s, a) for every / some other
 object s; `everyOtherAsSecond` / `someOtherAsSecond` to (a, s). "Other" means any object but a and
 b; a quantifier with `of` set counts only the other objects of that Kitting class (and its
-subclasses). A two-parameter predicate P(x, y) is its formula on (x, y). A one-parameter
-predicate P(x) whose formula starts with a quantifier is that formula on (x, x); otherwise it
-holds when its formula holds on (x, y) for some other object y (the seed: "tested with every
-object in the environment in lieu of the second parameter").
+subclasses). A two-parameter predicate P(x, y) is its formula on (x, y). A one-parameter predicate
+P(x) whose formula starts with a quantifier (or is a conjunction or disjunction of quantifiers) is
+that formula on (x, x); otherwise it holds when its formula holds on (x, y) for some other object y
+(the seed: "tested with every object in the environment in lieu of the second parameter").
 """
 
 from __future__ import annotations
@@ -133,5 +133,9 @@ def uses(formula: Formula) -> set[str]:
 
 
 def starts_with_quantifier(formula: Formula) -> bool:
-    """Whether `formula` is a quantifier over the other objects at its top."""
+    """Whether `formula` is a quantifier over the other objects at its top, or a conjunction or
+    disjunction of such quantifiers (robot-empty: every other object does not hang from it, and
+    some other object is mounted on it)."""
+    if isinstance(formula, AllOf | AnyOf):
+        return bool(formula.items) and all(starts_with_quantifier(i) for i in formula.items)
     return isinstance(formula, Shift) and formula.kind in QUANTIFIERS

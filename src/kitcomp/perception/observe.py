@@ -1,26 +1,17 @@
-"""From scenes to facts: the spatial init facts a snapshot shows (re-planning from what the
-sensors see), and a whole problem derived from init and goal files that hold only geometry and
-data (NIST's), as the seed intends: the spatial facts from the geometry through the ontology's
-own spatial definitions, the rest by the derivation rules (kitcomp.perception.derive)."""
+"""From scenes to facts: the spatial facts a snapshot shows, over a problem's objects (a cell's
+initial geometry, kitcomp.perception.cell), and the init re-planned from what the sensors see."""
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Mapping
 from dataclasses import replace
-from pathlib import Path
 from typing import TYPE_CHECKING
 
-from kitcomp.errors import ModelError
-from kitcomp.loaders import DEFAULT_PROBLEM  # the problem's name when its files give none
-from kitcomp.model.derivation import GeometryCell, Instances, Origin
-from kitcomp.model.kitting import KittingObject
-from kitcomp.model.knowledge import Knowledge
 from kitcomp.model.problem import Compiled, Problem
-from kitcomp.model.soap import Atom, Literal, condition_key
-from kitcomp.perception.derive import Rules
+from kitcomp.model.soap import Atom
 
-if TYPE_CHECKING:  # the truth tables need numpy: loading a cell whose files state their facts
-    from kitcomp.perception.evaluate import Evaluator  # (every cell but NIST's) does not
+if TYPE_CHECKING:  # the truth tables need numpy: loading a cell without geometry does not
+    from kitcomp.perception.evaluate import Evaluator
 
 Counts = dict[str, int]
 
@@ -89,83 +80,3 @@ def init_from_scene(compiled: Compiled, ev: Evaluator, keep_unseen: bool = False
         counts = {**counts, "kept": counts["kept"] - len(gone),
                   "dropped": counts["dropped"] + len(gone)}
     return Compiled(compiled.domain, replace(problem, init=tuple(sorted(atoms)))), counts, unseen
-
-
-def load_cell(
-    cell: str | Path | None,
-    ontologies: Sequence[str | Path],
-    init: str | Path | None,
-    goal: str | Path | None,
-    trust: str = "declared",
-) -> tuple[Compiled, Knowledge, tuple[Origin, ...]]:
-    """The compiled cell, the ontologies' knowledge, and where each derived init fact, value and
-    goal condition came from (nothing for a cell whose files state their facts).
-
-    `trust` decides, where a file declares an object in or on another and the geometry
-    disagrees, which wins ("declared" or "geometry")."""
-    from kitcomp.loaders import load_cell_parts
-
-    knowledge, parts = load_cell_parts(cell, ontologies, init, goal)
-    if isinstance(parts, Compiled):
-        return parts, knowledge, ()
-    problem, origins = problem_from_geometry(knowledge, parts, trust)
-    return Compiled(knowledge.domain, problem), knowledge, origins
-
-
-def problem_from_geometry(knowledge: Knowledge, cell: GeometryCell,
-                          trust: str = "declared") -> tuple[Problem, tuple[Origin, ...]]:
-    """The problem of a cell whose files hold geometry and data only.
-
-    Objects: the individuals of both files whose class is below a domain type. Init: the spatial
-    facts of the init's geometry and what the rules derive. Goal: the spatial facts of the goal's
-    geometry that the init's lack, and the rules' goal conditions."""
-    from kitcomp.perception.evaluate import Evaluator
-
-    domain = knowledge.domain
-    objects = _objects(knowledge, (cell.init_facts, cell.goal_facts))
-    types = {o.name: o.type for o in objects}
-    spatial = {}
-    origins: list[Origin] = []
-    for side, scene in (("init", cell.init), ("goal", cell.goal)):
-        ev = Evaluator(knowledge, scene, trust)
-        ev.warn_disagreements()
-        spatial[side] = observed_over(types, ev)
-    for atom in sorted(spatial["init"]):
-        origins.append(Origin(atom.text(), f"geometry of {cell.init.source}: its spatial "
-                                             "definition holds"))
-    derived = Rules(cell.rules, cell.rules_source, domain, knowledge.tree, types, spatial,
-                    {"init": cell.init_facts, "goal": cell.goal_facts}).run()
-    new = sorted(spatial["goal"] - spatial["init"])
-    origins += derived.origins
-    origins += [Origin(f"goal {a.text()}", f"geometry of {cell.goal.source}: holds there, not in "
-                                             "the init") for a in new]
-    goal = {Literal(a) for a in new} | derived.goal
-    if not goal:
-        raise ModelError("the goal file's geometry shows nothing the init's does not, and no "
-                         "goal rule applies: nothing to achieve", cell.goal.source)
-    problem = Problem(
-        name=DEFAULT_PROBLEM, domain_name=domain.name, objects=objects,
-        init=tuple(sorted(spatial["init"] | derived.facts)),
-        values=tuple(sorted(derived.values.items())),
-        goal=tuple(sorted(goal, key=condition_key)))
-    return problem, tuple(origins)
-
-
-def _objects(knowledge: Knowledge, files: Iterable[Instances]) -> tuple[KittingObject, ...]:
-    """Each individual of a class a parameter names (or below it), typed by the nearest domain
-    type; points, poses and other data below DataThing alone are not objects of the problem."""
-    domain = knowledge.domain
-    domain_types = {t.name for t in domain.types}
-    named = ({p.type for a in domain.actions for p in a.parameters}
-             | {t for p in domain.predicates for t in p.params}
-             | {t for f in domain.functions for t in f.params})
-    found: dict[str, KittingObject] = {}
-    for facts in files:
-        iris = dict(facts.iris)
-        for name, cls in facts.classes:
-            chain = knowledge.tree.ancestors(cls) if cls in knowledge.tree else ()
-            if name in found or not named.intersection(chain):
-                continue
-            pddl_type = next(a for a in chain if a in domain_types)
-            found[name] = KittingObject(name, pddl_type, iris.get(name, name))
-    return tuple(found[n] for n in sorted(found))

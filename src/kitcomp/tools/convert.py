@@ -6,7 +6,9 @@
   before it is returned.
 * XML → OWL: a kitcomp XML init, goal or workstation file as OWL/XML (the syntax of
   examples/a2b2c1), with the triples the XML loader reads from it.
-* XML → scene.json: a kitting workstation file (kitcomp's or NIST-style) as a scene snapshot.
+* any cell file → scene.json: the workstation it describes (a kitting workstation XML file,
+  kitcomp's or NIST-style, or an init file with geometry in OWL or kitcomp XML) as a scene
+  snapshot.
 
 rdfs:comment annotations become XML comments on the way to XML; XML comments are not read back.
 """
@@ -71,9 +73,9 @@ def convert(source: Path, to: str, ontologies: Sequence[Path] = ()) -> tuple[str
         raise KitcompError(f"cannot convert to {to!r}: the formats are {', '.join(FORMATS)}")
     kind = source_format(source)
     if to == "scene":
-        from kitcomp.loaders.scene.xml import xml_scene_document
+        from kitcomp.loaders.scene import scene_document
 
-        doc, warnings = xml_scene_document(source)
+        doc, warnings = scene_document(source)
         return json.dumps(doc, indent=2) + "\n", warnings
     if kind == to:
         raise KitcompError(f"is already {'XML' if to == 'xml' else 'OWL'}; convert writes the "

@@ -10,17 +10,18 @@ from kitcomp.loaders.graph import Graph
 from kitcomp.loaders.nist import vocab as n
 from kitcomp.loaders.nist.domain import read_domain
 from kitcomp.loaders.nist.spatial import read_spatial
+from kitcomp.model.knowledge import Dialect
 
 __all__ = ["KITTING_ROOTS", "dialect_of", "read_domain", "read_spatial"]
 
 KITTING_ROOTS = n.KITTING_ROOTS
 
 
-def dialect_of(graph: Graph) -> str:
-    """"nist" when the files use NIST's SOAP namespace, "kitcomp" otherwise."""
+def dialect_of(graph: Graph) -> Dialect:
+    """NIST's when the files use NIST's SOAP namespace, kitcomp's otherwise."""
     classes = set(graph.instances(v.OWL_CLASS))
     ours, theirs = v.ACTION in classes, n.ACTION in classes
     if ours and theirs:
         raise ModelError(f"the files hold both kitcomp's SOAP ontology (<{v.SOAP}>) and NIST's "
                          f"(<{n.SOAP}>); give the files of one", graph.source)
-    return "nist" if theirs else "kitcomp"
+    return Dialect.NIST if theirs else Dialect.KITCOMP

@@ -1,13 +1,16 @@
-"""NIST's SOAP XML twin (soapInstances.xml, root element SOAP) read as the triples its OWL twin
-(soapInstances.owl) holds, so the NIST reader reads both the same way.
+"""NIST's XML files read as the triples their OWL twins hold, so the NIST reader reads both the
+same way: the SOAP XML twin (soapInstances.xml, root element SOAP, of soapInstances.owl) and
+workstation files (root element KittingWorkstation, as kittingInstancesInitGearBox.xml, twins of
+kittingInstances*.owl).
 
-The file's own schema (xsi:schemaLocation: NIST's soap.xsd, which includes kittingWorkstation.xsd)
-says what each element is: an element of complexType CType with a Name is the individual of class
-C named so; a child element E declared by type OType is the property hasO_E (a reference, EName,
-links to the individual named; a value is a literal); the types' derivations are the classes'
-subclass axioms (seed 4.1: the XML Schema and OWL models are conceptually identical). Types of
-soap.xsd are SOAP classes, types of the files it includes are Kitting classes; a SOAP type
-derived from a Kitting type is not a Kitting class (the OWL twin does not say so either).
+The file's own schema (xsi:schemaLocation or xsi:noNamespaceSchemaLocation: NIST's soap.xsd, which
+includes kittingWorkstation.xsd, or kittingWorkstation.xsd) says what each element is: an element
+of complexType CType with a Name is the individual of class C named so; a child element E declared
+by type OType is the property hasO_E (a reference, EName, links to the individual named; a value is
+a literal); the types' derivations are the classes' subclass axioms (seed 4.1: the XML Schema and
+OWL models are conceptually identical). Types of soap.xsd are SOAP classes, types of the files it
+includes are Kitting classes; a SOAP type derived from a Kitting type is not a Kitting class (the
+OWL twin does not say so either).
 """
 
 from __future__ import annotations
@@ -30,34 +33,41 @@ from kitcomp.loaders.xsd import (
     read_schema_model,
 )
 
-ROOT = "SOAP"
-SCHEMA = "soap.xsd"
+#: The root element of each kind of file, and the schema file it is read through.
+ROOTS = {"SOAP": "soap.xsd", "KittingWorkstation": "kittingWorkstation.xsd"}
 _REFERENCE_TYPES = ("IDREF", "IDREFS", "NameRefType")
 
 
 def read_soap_xml(data: bytes, path: Path, blank_prefix: str = "b") -> Graph:
-    """The triples of NIST's SOAP XML file `data` (read from `path`), in NIST's OWL terms; an
-    element without a Name is the blank node `_:<blank_prefix><n>`."""
+    """The triples of NIST's XML file `data` (read from `path`: SOAP or KittingWorkstation), in
+    NIST's OWL terms; an element without a Name is the blank node `_:<blank_prefix><n>`."""
     root = parse_xml(data, path)
-    schema, given = _schema(root, path)
+    kind = local_name(root)
+    if kind not in ROOTS:
+        raise LoadError(f"line {root.sourceline}: root element <{kind}> is none of NIST's XML "
+                        f"files ({', '.join(ROOTS)})", str(path))
+    schema, given = _schema(root, path, ROOTS[kind])
     schemas = [given, *_included(schema, given)]
     model = read_schema_model(schemas, {given: schema})
-    soap_types = {t.name for t in model.types.values() if Path(t.source) == schemas[0]}
+    soap_types = {t.name for t in model.types.values()
+                  if Path(t.source) == schemas[0] and kind == "SOAP"}
     converter = _Converter(model, soap_types, path, blank_prefix)
     triples = list(converter.classes())
-    triples += converter.walk(root, f"{ROOT}Type")
+    triples += converter.walk(root, f"{kind}Type")
     return Graph(triples, str(path))
 
 
-def _schema(root: Any, path: Path) -> tuple[Any, Path]:
-    """The tree and the path of the file's soap.xsd (its schemaLocation, or the file of that
+def _schema(root: Any, path: Path, default: str) -> tuple[Any, Path]:
+    """The tree and the path of the file's schema (its schemaLocation, or the file of that
     name beside it), read as every input is (size-bounded, checked safe)."""
-    named = str(root.get(f"{{{XSI}}}schemaLocation", "")).split()
+    named = (str(root.get(f"{{{XSI}}}schemaLocation", "")).split()
+             or str(root.get(f"{{{XSI}}}noNamespaceSchemaLocation", "")).split())
     given = path.parent / named[-1] if named else None
     if given is None or not given.is_file():
-        beside = path.parent / (given.name if given is not None else SCHEMA)
+        beside = path.parent / (given.name if given is not None else default)
         if not beside.is_file():
-            raise LoadError(f"NIST's SOAP XML is read through its schema; neither its "
+            what = "SOAP XML" if default == ROOTS["SOAP"] else "workstation XML"
+            raise LoadError(f"NIST's {what} is read through its schema; neither its "
                             f"schemaLocation ({named[-1] if named else 'none'}) nor {beside.name}"
                             " beside it is found", str(path))
         if given is not None:

@@ -7,8 +7,10 @@ told by content.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Set
 from pathlib import Path
+from typing import Any
 
 from kitcomp.errors import LoadError
 from kitcomp.loaders.scene.json import (
@@ -21,8 +23,8 @@ from kitcomp.loaders.scene.json import (
 from kitcomp.loaders.sniff import read_text, utf8_text
 from kitcomp.model.scene import Scene
 
-__all__ = ["MAX_MESH_BYTES", "MAX_SCENE_BYTES", "parse_scene", "read_any_scene", "read_scene",
-           "scene_from_doc"]
+__all__ = ["MAX_MESH_BYTES", "MAX_SCENE_BYTES", "foreign_workstation", "parse_scene",
+           "read_any_scene", "read_scene", "scene_document", "scene_from_doc"]
 
 
 def _workstation_xml(head: bytes) -> bool:
@@ -33,6 +35,34 @@ def _workstation_xml(head: bytes) -> bool:
         return detect(head, Path("scene.xml")) not in ("rdfxml", "owlxml")
     except LoadError:
         return True  # not an ontology either: the workstation reader says what is wrong
+
+
+def foreign_workstation(path: Path) -> bool:
+    """Whether `path` is a kitting workstation XML file outside kitcomp's namespace (NIST's)."""
+    from kitcomp.loaders.xsd import KITTING_NS
+
+    head = read_text(path)[:65536].lstrip(b"\xef\xbb\xbf \t\r\n")
+    body = re.sub(rb"<!--.*?-->|<\?.*?\?>|<!DOCTYPE[^>]*>", b"", head, flags=re.S)
+    root = re.search(rb"<([\w.-]+:)?([\w.-]+)\b([^>]*)>", body)
+    return (root is not None and root.group(2) == b"KittingWorkstation"
+            and KITTING_NS.encode() not in root.group(3))
+
+
+def scene_document(path: str | Path, known_classes: Set[str] | None = None,
+                   ) -> tuple[dict[str, Any], tuple[str, ...]]:
+    """The scene.json document of the workstation a cell file describes (a workstation XML file,
+    an init file in any OWL syntax or kitcomp's XML), checked as a scene; and warnings."""
+    p = Path(path)
+    data = read_text(p)
+    head = data.lstrip(b"\xef\xbb\xbf \t\r\n")
+    if head.startswith(b"<") and foreign_workstation(p):
+        from kitcomp.loaders.scene.xml import xml_scene_document
+
+        return xml_scene_document(p, known_classes)
+    from kitcomp.loaders.registry import read_graph
+    from kitcomp.loaders.scene.owl import owl_scene_document
+
+    return owl_scene_document(read_graph(p), p, known_classes), ()
 
 
 def read_any_scene(

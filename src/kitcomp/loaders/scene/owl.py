@@ -6,6 +6,9 @@ C is an element of type CType with a Name; a property `hasOwner_Element` is the 
 before) is an `ElementName` child holding its name. So the OWL file is turned into that element
 tree and read by the workstation XML reader: one reading of poses, shapes, units and location
 types for both.
+
+A file with no KittingWorkstation individual (kitcomp's init files, say) is a workstation too:
+its world frame is the world, and every individual with a PrimaryLocation is one of its objects.
 """
 
 from __future__ import annotations
@@ -22,6 +25,8 @@ from kitcomp.loaders.xml import XSI_TYPE
 from kitcomp.model.scene import Scene
 
 WORKSTATION = "KittingWorkstation"
+#: The property (by its local name) that gives an object its place: an object has geometry.
+PRIMARY_LOCATION = "hasSolidObject_PrimaryLocation"
 #: Properties that always name their object rather than hold it.
 REFERENCES = ("RefObject",)
 MAX_DEPTH = 64
@@ -35,6 +40,7 @@ def read_owl_scene(
     (ExternalShapes) must lie in its folder tree unless `mesh_outside`."""
     from kitcomp.loaders.scene.xml import workstation_document
 
+    _geometry_in(graph, path)
     root = workstation_tree(graph, str(path))
     doc, locate = workstation_document(root, path)
     scene = scene_from_doc(doc, str(path), path.parent, known_classes,
@@ -43,14 +49,44 @@ def read_owl_scene(
     return scene, ()
 
 
+def owl_scene_document(graph: Graph, path: Path,
+                       known_classes: Set[str] | None = None) -> dict[str, Any]:
+    """The scene.json document of the workstation in `graph` (checked as a scene)."""
+    from kitcomp.loaders.scene.xml import workstation_document
+
+    _geometry_in(graph, path)
+    doc, locate = workstation_document(workstation_tree(graph, str(path)), path)
+    scene_from_doc(doc, str(path), path.parent, known_classes, locate=locate)
+    return doc
+
+
+def _geometry_in(graph: Graph, path: Path) -> None:
+    if not located(graph):
+        raise LoadError("no object of this file has a PrimaryLocation: it describes no "
+                        "geometry", str(path))
+
+
+def located(graph: Graph) -> list[str]:
+    """The individuals of `graph` that have a primary location (its objects with geometry)."""
+    return sorted({s for s, p, _ in graph.triples()
+                   if not is_blank(s) and local_name(p) == PRIMARY_LOCATION})
+
+
 def workstation_tree(graph: Graph, source: str) -> Any:
-    """The element tree (NIST's XML form) of the one KittingWorkstation individual in `graph`."""
+    """The element tree (NIST's XML form) of the KittingWorkstation individual in `graph` (or of
+    a nameless one, the world), holding every individual that has a location."""
     roots = sorted({s for s in graph.iter_subjects()
                     if any(local_name(t) == WORKSTATION for t in graph.types(s))})
-    if len(roots) != 1:
-        raise LoadError(f"an OWL scene holds one individual of class {WORKSTATION}; this file "
-                        f"holds {len(roots)}", source)
-    return _Tree(graph).element(WORKSTATION, roots[0], set(), 0)
+    if len(roots) > 1:
+        raise LoadError(f"an OWL scene holds at most one individual of class {WORKSTATION}; "
+                        f"this file holds {len(roots)}", source)
+    tree = _Tree(graph)
+    root = tree.element(WORKSTATION, roots[0], set(), 0) if roots else \
+        tree.etree.Element(WORKSTATION)
+    for iri in located(graph):  # objects the workstation does not list as its own
+        if iri not in tree.done:
+            root.append(tree.element("Object", iri, set(), 0))
+    return root
 
 
 class _Tree:

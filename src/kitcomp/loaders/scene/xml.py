@@ -33,6 +33,7 @@ from kitcomp.errors import LoadError, ModelError
 from kitcomp.loaders.scene.conventions import DECLARING, tool_volume, vacuum_cup
 from kitcomp.loaders.scene.json import MAX_MESH_BYTES, MAX_SCENE_BYTES, Locator, scene_from_doc
 from kitcomp.loaders.sniff import read_bytes
+from kitcomp.loaders.units import LENGTH_UNITS
 from kitcomp.loaders.xml import (
     XSI_TYPE,
     children,
@@ -58,13 +59,6 @@ COMPONENTS = {
     "LargeBoxWithKits": ("LargeContainer",),
     "PartsTrayWithParts": ("PartsTray",),
     "EndEffectorChangingStation": ("Base",),
-}
-#: Metres per LengthUnit.
-LENGTH_UNITS = {
-    "meter": 1.0, "metre": 1.0, "meters": 1.0, "metres": 1.0, "m": 1.0,
-    "millimeter": 0.001, "millimetre": 0.001, "millimeters": 0.001, "mm": 0.001,
-    "centimeter": 0.01, "centimetre": 0.01, "cm": 0.01,
-    "inch": 0.0254, "inches": 0.0254, "foot": 0.3048, "feet": 0.3048,
 }
 
 
@@ -276,7 +270,7 @@ class _SceneReader:
         for location in children(element):
             if local_name(location) not in LOCATION_ELEMENTS or is_nil(location):
                 continue
-            parts = {p: self._child(location, p) for p in ("Point", "XAxis", "ZAxis")}
+            parts = {p: self._referenced(location, p) for p in ("Point", "XAxis", "ZAxis")}
             if any(p is None for p in parts.values()):
                 continue
             ref = self._child(location, "RefObjectName")

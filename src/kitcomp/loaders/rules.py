@@ -2,6 +2,7 @@
 
     # comment
     part-has-skuObject-sku(?p, ?s) :- hasSkuObject_Sku(?p, ?s)
+    part-not-searched()
     quantity-of-parts-in-partstray(?t) = count ?p :- partsVessel-has-part(?t, ?p)
     capacity-of-kits-in-lbwk(?b) = ?n :- hasLargeBoxWithKits_Capacity(?b, ?n)
     part-found-flag() = 1
@@ -21,7 +22,6 @@ from kitcomp.loaders.sniff import read_text, utf8_text
 from kitcomp.model.derivation import BodyAtom, Rule
 from kitcomp.model.soap import COMPARATORS
 
-RULES_FILE = "nist-kitting.rules"
 _NAME = r"[A-Za-z][\w.-]*"
 _ATOM = re.compile(rf"\s*(?:(goal):)?({_NAME})\s*\(([^()]*)\)\s*")
 _HEAD = re.compile(rf"^({_NAME})\s*\(([^()]*)\)\s*(.*)$", re.S)
@@ -68,6 +68,10 @@ def _rule(line: str, number: int) -> Rule:
     if head is None:
         raise ValueError("a rule starts with a predicate or function and its arguments")
     name, args, rest = head.group(1), _args(head.group(2)), head.group(3).strip()
+    if not rest:
+        if any(a.startswith("?") for a in args):
+            raise ValueError("a fact given without a body names no variables")
+        return Rule("fact", name, args, (), line=number, text=line)
     if rest.startswith(":-"):
         return Rule("fact", name, args, _body(rest[2:]), line=number, text=line)
     if not rest.startswith("="):

@@ -1,0 +1,212 @@
+"""A cell's files read into the model (kitcomp.model.cell.CellFiles), whatever the dialect: the
+ontologies' knowledge and what the robot can do, the problem the init and goal files state
+(kitcomp's dialect), both files' facts and geometry, the kits, and the rules that derive what the
+files do not state. Nothing is derived here: that needs the truth tables of the spatial formulas
+(kitcomp.perception.cell.load_cell builds the Cell from these files).
+
+An init or goal file is an ontology file in any syntax, a kitcomp XML instance file, or (in
+NIST's dialect) a kitting workstation XML file read through its own schema. Its geometry is the
+workstation it describes: every object with a PrimaryLocation, posed and shaped.
+"""
+
+from __future__ import annotations
+
+import functools
+import itertools
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from kitcomp.errors import LoadError
+from kitcomp.loaders import nist
+from kitcomp.loaders import vocab as v
+from kitcomp.loaders.actions import read_domain
+from kitcomp.loaders.fmea import read_failure_modes
+from kitcomp.loaders.graph import Graph, Lit, merge
+from kitcomp.loaders.imports import follow_imports
+from kitcomp.loaders.instances import read_problem
+from kitcomp.loaders.kitting import read_kitting
+from kitcomp.loaders.primitives import (
+    NIST_PRIMITIVES,
+    read_containers,
+    read_kinds,
+    read_primitive_map,
+    with_primitives,
+)
+from kitcomp.loaders.registry import read_graph
+from kitcomp.loaders.rules import read_rules
+from kitcomp.loaders.schema import Schema, read_schema
+from kitcomp.loaders.spatial import read_spatial
+from kitcomp.loaders.statements import read_instances
+from kitcomp.model import KittingClass
+from kitcomp.model.cell import CellFiles, InstanceFile
+from kitcomp.model.knowledge import Dialect, Knowledge
+from kitcomp.model.primitive import PrimitiveKind, Repertoire
+from kitcomp.model.scene import Scene
+from kitcomp.resources import data_dir, default_ontologies
+
+INSTANCE_SUFFIXES = (".owl", ".rdf", ".owx", ".ofn", ".ttl", ".nt", ".xml")
+DEFAULT_DOMAIN = "kitting-domain"
+DEFAULT_PROBLEM = "kitting-problem"
+#: The rules that derive what a dialect's init and goal files do not state.
+RULES_FILES = {Dialect.KITCOMP: "kitting.rules", Dialect.NIST: "nist-kitting.rules"}
+#: kitcomp's SOAP ontology: it declares the primitive kinds NIST's SOAP lacks.
+SOAP_FILE = "soap.owl"
+
+
+def find_cell_files(cell: Path) -> tuple[Path, Path]:
+    """The init and goal files of a cell folder (init.* and goal.*)."""
+    if not cell.is_dir():
+        raise LoadError("not a folder (a cell folder holds init.* and goal.*)", str(cell))
+    return _one_named(cell, "init"), _one_named(cell, "goal")
+
+
+def _one_named(cell: Path, stem: str) -> Path:
+    found = sorted(p for p in cell.iterdir() if p.stem == stem and p.suffix in INSTANCE_SUFFIXES)
+    if not found:
+        raise LoadError(f"no {stem} file ({stem}.owl, {stem}.ttl, ...) in this folder", str(cell))
+    if len(found) > 1:
+        names = ", ".join(p.name for p in found)
+        raise LoadError(f"more than one {stem} file ({names}); name one with --{stem}", str(cell))
+    return found[0]
+
+
+def instance_paths(
+    cell: str | Path | None, init: str | Path | None, goal: str | Path | None
+) -> tuple[Path, Path]:
+    """The init and goal files: those named, else the cell folder's."""
+    found_init, found_goal = (None, None)
+    if cell is not None:
+        found_init, found_goal = find_cell_files(Path(cell))
+    init_path = Path(init) if init is not None else found_init
+    goal_path = Path(goal) if goal is not None else found_goal
+    if init_path is None or goal_path is None:
+        missing = "init" if init_path is None else "goal"
+        raise LoadError(f"no {missing} file: give a cell folder or --{missing} FILE")
+    return init_path, goal_path
+
+
+@dataclass(frozen=True)
+class Ontologies:
+    """The ontology files as read: their classes and kinds, the knowledge, the repertoire."""
+
+    schema: Schema
+    knowledge: Knowledge
+    repertoire: Repertoire
+    paths: tuple[str, ...]
+
+
+def read_ontologies(ontologies: Sequence[str | Path] = ()) -> Ontologies:
+    """The ontologies (the shipped Kitting, SOAP and FMEA ones when none are given), read once:
+    the dialect is told by their namespaces."""
+    given = [Path(p) for p in ontologies] or default_ontologies()
+    number = itertools.count()  # each file's blank nodes its own, whatever the file is named
+    files = follow_imports([(p, read_graph(p, f"o{next(number)}.")) for p in given],
+                           lambda p: read_graph(p, f"o{next(number)}."))
+    paths = tuple(str(p) for p, _ in files)
+    graphs = [g for _, g in files]
+    graph = merge(graphs, ", ".join(paths))
+    if nist.dialect_of(graph) is Dialect.NIST:
+        schema = read_schema(graph, nist.KITTING_ROOTS, Dialect.NIST)
+        mapping = read_primitive_map(data_dir("ontologies") / NIST_PRIMITIVES)
+        repertoire = Repertoire(_shipped_kinds(), mapping.containers,
+                                f"{mapping.source}, {data_dir('ontologies') / SOAP_FILE}")
+        domain = with_primitives(nist.read_domain(schema), graph, mapping, repertoire)
+        knowledge = Knowledge(domain, nist.read_spatial(schema, domain), _classes(schema),
+                              dialect=Dialect.NIST)
+        return Ontologies(schema, knowledge, repertoire, paths)
+    schema = read_schema(graph)
+    repertoire = Repertoire(read_kinds(graph), read_containers(graph), graph.source)
+    domain = read_domain(schema, _label(graphs, DEFAULT_DOMAIN, v.ACTION), repertoire)
+    knowledge = Knowledge(domain, read_spatial(schema), _classes(schema),
+                          read_failure_modes(schema, domain))
+    return Ontologies(schema, knowledge, repertoire, paths)
+
+
+@functools.cache
+def _shipped_kinds() -> tuple[PrimitiveKind, ...]:
+    return read_kinds(read_graph(data_dir("ontologies") / SOAP_FILE, "k."))
+
+
+def _classes(schema: Schema) -> tuple[KittingClass, ...]:
+    return tuple(sorted((schema.kitting_class(c) for c in schema.kitting),
+                        key=lambda c: c.name))
+
+
+def read_cell_files(
+    cell: str | Path | None,
+    ontologies: Sequence[str | Path] = (),
+    init: str | Path | None = None,
+    goal: str | Path | None = None,
+    *,
+    mesh_outside: bool = False,
+) -> CellFiles:
+    """Everything a cell's files say, read once (see the module's doc). What the files state is
+    checked before their geometry is read: a misspelt reference is named as such."""
+    init_path, goal_path = instance_paths(cell, init, goal)
+    onto = read_ontologies(ontologies)
+    knowledge = onto.knowledge
+    init_graph = _instance_graph(init_path, knowledge.dialect, "i.")
+    goal_graph = _instance_graph(goal_path, knowledge.dialect, "g.")
+    stated = None
+    if knowledge.dialect is Dialect.KITCOMP:
+        stated = read_problem(onto.schema, knowledge.domain, init_graph, goal_graph,
+                              _label([init_graph], DEFAULT_PROBLEM, None))
+    init_file = _instance_file(init_graph, init_path, knowledge, mesh_outside)
+    goal_file = _instance_file(goal_graph, goal_path, knowledge, mesh_outside)
+    rules_path = data_dir("ontologies") / RULES_FILES[knowledge.dialect]
+    return CellFiles(knowledge, stated, init_file, goal_file, read_rules(rules_path),
+                     str(rules_path), read_kitting(init_file.facts, goal_file.facts),
+                     onto.repertoire, onto.paths)
+
+
+def _instance_graph(path: Path, dialect: Dialect, prefix: str) -> Graph:
+    """The triples of one init or goal file; NIST's workstation XML read through its own
+    schema."""
+    from kitcomp.loaders.scene import foreign_workstation
+
+    if not foreign_workstation(path):
+        return read_graph(path, prefix)
+    if dialect is not Dialect.NIST:
+        raise LoadError("a workstation XML file outside kitcomp's namespace is an init or goal "
+                        "file with NIST's SOAP ontology (its classes are NIST's); give kitcomp's "
+                        "XML (KittingInit, or a KittingWorkstation in kitcomp's namespace) or "
+                        "OWL", str(path))
+    from kitcomp.loaders.nist.xml import read_soap_xml
+    from kitcomp.loaders.sniff import read_text
+
+    return read_soap_xml(read_text(path), path, prefix)
+
+
+def _instance_file(graph: Graph, path: Path, knowledge: Knowledge,
+                   mesh_outside: bool) -> InstanceFile:
+    """One init or goal file: what it states, and its geometry (None when it has none)."""
+    from kitcomp.loaders.scene import foreign_workstation, read_any_scene
+    from kitcomp.loaders.scene.owl import located, read_owl_scene
+
+    classes = knowledge.class_names()
+    scene: Scene | None = None
+    if foreign_workstation(path):
+        scene, _ = read_any_scene(path, classes, mesh_outside=mesh_outside)
+    elif located(graph):
+        scene, _ = read_owl_scene(graph, path, classes, mesh_outside=mesh_outside)
+    return InstanceFile(str(path), read_instances(graph), scene)
+
+
+def _label(graphs: list[Graph], default: str, holding: str | None) -> str:
+    """The rdfs:label of the ontology in the graph that holds individuals of `holding`."""
+    for graph in graphs:
+        if holding is not None and not graph.instances(holding):
+            continue
+        for onto in graph.instances(v.OWL_ONTOLOGY):
+            for label in graph.objects(onto, v.LABEL):
+                if isinstance(label, Lit) and str(label.value).strip():
+                    return str(label.value).strip()
+    return default
+
+
+def load_knowledge(ontologies: Sequence[str | Path] = ()) -> Knowledge:
+    """The domain, the spatial formulas and the Kitting class tree of the ontologies."""
+    return read_ontologies(ontologies).knowledge
+
+
