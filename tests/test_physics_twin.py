@@ -61,7 +61,7 @@ def cell(tmp_path_factory: pytest.TempPathFactory) -> tuple[list[PlanStep], list
         done = runner.invoke(main, ["plan", str(EXAMPLE), "-o", str(out), "-q"])
         assert done.exit_code == 0, done.output + done.stderr
         plan = out / "plan.txt"
-    done = runner.invoke(main, ["commands", str(plan), "--scene", str(SCENE), "-o",
+    done = runner.invoke(main, ["commands", str(plan), "--cell", str(EXAMPLE), "-o",
                                 str(out / "program.xml")])
     assert done.exit_code == 0, done.output + done.stderr
     text = "\n".join(line.split(" ", 1)[1] for line in plan.read_text().splitlines()
@@ -347,14 +347,16 @@ def _near(image: object, anchor: tuple[float, float], wanted: object, radius: in
 
 def test_a_picture_shows_the_failed_part_highlighted_and_its_place_as_a_ghost(
         knowledge: Knowledge, cell: tuple[list[PlanStep], list[ProgramStep]]) -> None:
-    from kitcomp.execution.cell import Cell
+    from kitcomp import load_cell
+    from kitcomp.execution.kinematics import Kinematics
     from kitcomp.execution.physics import NoRenderer, cell_png
     from kitcomp.execution.physics.render import View, render
 
     steps, program = cell
     number = steps.index(PUT_B) + 1
     machine = _run(knowledge, program, number - 1)
-    planned = Cell(machine.snapshot(), knowledge, tool="part_gripper", held="part_b_1")
+    planned = Kinematics(load_cell(EXAMPLE), machine.snapshot(), tool="part_gripper",
+                         held="part_b_1")
     planned.step(PUT_B)
     ghost = planned.scene.get("part_b_1")
     machine.run(program[number].commands, parse_fault("drop"))

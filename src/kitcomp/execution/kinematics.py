@@ -32,6 +32,7 @@ from itertools import product
 from kitcomp.errors import ModelError
 from kitcomp.model.cell import Cell, Slot
 from kitcomp.model.commands import Command, ToolPose
+from kitcomp.model.knowledge import Knowledge
 from kitcomp.model.plan import PlanStep
 from kitcomp.model.scene import Matrix4, Scene, SceneObject
 from kitcomp.model.vocabulary import END_EFFECTOR, ROBOT, VACUUM_EFFECTOR
@@ -112,6 +113,12 @@ def posed(o: SceneObject, transform: Matrix4) -> SceneObject:
 
 def _overlap(a_lo: Sequence[float], a_hi: Sequence[float], b: SceneObject, gap: float) -> bool:
     return all(a_lo[k] < b.hi[k] + gap and b.lo[k] - gap < a_hi[k] for k in range(2))
+
+
+def is_container(knowledge: Knowledge, o: SceneObject) -> bool:
+    """Whether things are put into `o` (a kit, a box, a tray) rather than onto it: its class is
+    one the ontology marks a container (kit:isContainer)."""
+    return knowledge.is_container(o.cls)
 
 
 class Kinematics:
@@ -205,7 +212,7 @@ class Kinematics:
 
     def is_container(self, o: SceneObject) -> bool:
         """Whether things are put into `o` (a kit, a box, a tray) rather than onto it."""
-        return any(self.knowledge.tree.is_a(o.cls, c) for c in self.cell.repertoire.containers)
+        return is_container(self.knowledge, o)
 
     # ------------------------------------------------------------------ primitives
     def step(self, step: PlanStep, failure: str = "", number: int = 0) -> list[Command]:
@@ -223,7 +230,7 @@ class Kinematics:
         binding = {p.name: a for p, a in zip(action.parameters, step.args, strict=True)}
         out = [Command("Message", number, text=step.text())]
         primitive = action.primitive
-        operation = self.cell.repertoire.operation(primitive)
+        operation = self.knowledge.repertoire.operation(primitive)
         if operation == "wait":
             return [*out, Command("Dwell", number, seconds=float(primitive.values[0]))]
         if operation == "signal":

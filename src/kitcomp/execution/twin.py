@@ -76,7 +76,7 @@ def carried_by(cell: Cell, atoms: Iterable[Atom]) -> tuple[str | None, str | Non
     held_at: dict[str, int] = {}
     tool_at: dict[str, int] = {}
     for action in domain.actions:
-        operation = cell.repertoire.operation(action.primitive)
+        operation = cell.knowledge.repertoire.operation(action.primitive)
         if operation not in ("grasp", "attach"):
             continue
         types = {p.name: p.type for p in action.parameters}

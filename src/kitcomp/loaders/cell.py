@@ -88,11 +88,10 @@ def instance_paths(
 
 @dataclass(frozen=True)
 class Ontologies:
-    """The ontology files as read: their classes and kinds, the knowledge, the repertoire."""
+    """The ontology files as read: their classes and kinds, and the knowledge."""
 
     schema: Schema
     knowledge: Knowledge
-    repertoire: Repertoire
     paths: tuple[str, ...]
 
 
@@ -113,14 +112,14 @@ def read_ontologies(ontologies: Sequence[str | Path] = ()) -> Ontologies:
                                 f"{mapping.source}, {data_dir('ontologies') / SOAP_FILE}")
         domain = with_primitives(nist.read_domain(schema), graph, mapping, repertoire)
         knowledge = Knowledge(domain, nist.read_spatial(schema, domain), _classes(schema),
-                              dialect=Dialect.NIST)
-        return Ontologies(schema, knowledge, repertoire, paths)
+                              dialect=Dialect.NIST, repertoire=repertoire)
+        return Ontologies(schema, knowledge, paths)
     schema = read_schema(graph)
     repertoire = Repertoire(read_kinds(graph), read_containers(graph), graph.source)
     domain = read_domain(schema, _label(graphs, DEFAULT_DOMAIN, v.ACTION), repertoire)
     knowledge = Knowledge(domain, read_spatial(schema), _classes(schema),
-                          read_failure_modes(schema, domain))
-    return Ontologies(schema, knowledge, repertoire, paths)
+                          read_failure_modes(schema, domain), repertoire=repertoire)
+    return Ontologies(schema, knowledge, paths)
 
 
 @functools.cache
@@ -157,7 +156,7 @@ def read_cell_files(
     rules_path = data_dir("ontologies") / RULES_FILES[knowledge.dialect]
     return CellFiles(knowledge, stated, init_file, goal_file, read_rules(rules_path),
                      str(rules_path), read_kitting(init_file.facts, goal_file.facts),
-                     onto.repertoire, onto.paths)
+                     onto.paths)
 
 
 def _instance_graph(path: Path, dialect: Dialect, prefix: str) -> Graph:

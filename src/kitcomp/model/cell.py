@@ -13,7 +13,6 @@ from dataclasses import dataclass, field
 
 from kitcomp.model.derivation import Instances, Origin, Rule
 from kitcomp.model.knowledge import Dialect, Knowledge
-from kitcomp.model.primitive import Repertoire
 from kitcomp.model.problem import Compiled, Problem
 from kitcomp.model.scene import Scene
 
@@ -111,7 +110,7 @@ class InstanceFile:
 class CellFiles:
     """A cell's files as read, before anything is derived: the ontologies' knowledge, the problem
     the init and goal files state (None in NIST's dialect, whose files state no facts), both
-    files' facts and geometry, the derivation rules, the kits, and what the robot can do."""
+    files' facts and geometry, the derivation rules and the kits."""
 
     knowledge: Knowledge
     stated: Problem | None
@@ -120,20 +119,19 @@ class CellFiles:
     rules: tuple[Rule, ...]
     rules_source: str
     kitting: Kitting
-    repertoire: Repertoire
     ontologies: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
 class Cell:
-    """A cell ready for every command: the knowledge, the compiled problem, the initial scene
-    (None when the files give no geometry), the kits, what the robot can do, and provenance."""
+    """A cell ready for every command: the knowledge (what the robot can do included), the
+    compiled problem, the initial scene (None when the files give no geometry), the kits, and
+    where it all came from."""
 
     knowledge: Knowledge
     compiled: Compiled
     scene: Scene | None
     kitting: Kitting
-    repertoire: Repertoire
     provenance: Provenance
 
     @property

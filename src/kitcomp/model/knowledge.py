@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from kitcomp.model.classes import ClassTree
 from kitcomp.model.fmea import FailureMode
 from kitcomp.model.kitting import KittingClass
+from kitcomp.model.primitive import Repertoire
 from kitcomp.model.soap import Domain
 from kitcomp.model.spatial import SpatialModel
 
@@ -23,7 +24,8 @@ class Dialect(enum.Enum):
 
 @dataclass(frozen=True)
 class Knowledge:
-    """The planning domain, the spatial model, every Kitting class and the failure modes."""
+    """The planning domain, the spatial model, every Kitting class, the failure modes, and what
+    the robot can do."""
 
     domain: Domain
     spatial: SpatialModel
@@ -31,6 +33,8 @@ class Knowledge:
     failure_modes: tuple[FailureMode, ...] = ()
     #: Whose SOAP vocabulary the ontologies use.
     dialect: Dialect = Dialect.KITCOMP
+    #: What the robot can do (primitive kinds) and which classes are containers.
+    repertoire: Repertoire = field(default_factory=Repertoire)
     tree: ClassTree = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -39,6 +43,11 @@ class Knowledge:
     def failure_modes_of(self, action: str, phase: str) -> tuple[FailureMode, ...]:
         """The failure modes of `action` that show in `phase` ("pre" or "post")."""
         return tuple(m for m in self.failure_modes if m.action == action and m.phase == phase)
+
+    def is_container(self, cls: str) -> bool:
+        """Whether what is placed on an object of class `cls` goes into it (kit:isContainer on
+        `cls` or a class above it)."""
+        return any(self.tree.is_a(cls, c) for c in self.repertoire.containers)
 
     def class_names(self) -> set[str]:
         """Names of every Kitting class."""

@@ -53,7 +53,7 @@ def load_cell(
     provenance = Provenance(files.ontologies, files.init.source, files.goal.source,
                             files.rules_source if origins else "", tuple(origins))
     return Cell(files.knowledge, Compiled(files.knowledge.domain, problem), files.init.scene,
-                files.kitting, files.repertoire, provenance)
+                files.kitting, provenance)
 
 
 def derive_problem(files: CellFiles, trust: str = "declared") -> tuple[Problem, list[Origin]]:

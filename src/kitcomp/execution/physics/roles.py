@@ -5,7 +5,7 @@ Read from the ontology and the scene, not from lists of class names: an object i
 its class is one a robot primitive moves (what a pick takes, or an end effector),
 or when it rests on a free body; the rest (tables, stands, changing stations, holders) is fixed.
 A box or cylinder is open (a floor and walls) when the file says so (HasTop false), and, when the
-file does not say, when it is a container (`kitcomp.execution.cell.is_container`) or holds
+file does not say, when it is a container (`kitcomp.execution.kinematics.is_container`) or holds
 another object of the scene; otherwise it is closed.
 """
 
@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from kitcomp.execution.cell import is_container
+from kitcomp.execution.kinematics import is_container
 from kitcomp.model.knowledge import Knowledge
 from kitcomp.model.scene import WORLD, Scene, SceneObject
 from kitcomp.model.vocabulary import END_EFFECTOR, ROBOT
