@@ -139,7 +139,7 @@ class Kinematics:
     def get(self, name: str, step: PlanStep | None = None, number: int = 0) -> SceneObject:
         """Object `name` where the plan has put it so far."""
         if not self.scene.has(name):
-            what = f"step {number} ({step.text()}): " if step is not None and number else (
+            what = f"step {number} {step.text()}: " if step is not None and number else (
                 f"{step.text()}: " if step is not None else "")
             source = self.cell.scene.source if self.cell.scene is not None else \
                 self.cell.provenance.init
