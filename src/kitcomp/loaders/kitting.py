@@ -153,8 +153,11 @@ def check_kitting(kitting: Kitting, scene: Scene) -> None:
     """A kit design that cannot be built in this geometry is refused (ModelError): a slot whose
     part would not lie in its kit's tray, two slots of a design at one place, or two objects of
     the scene posed in one slot."""
-    sizes = {kitting.sku_of(o.name): _local_size(o) for o in scene.objects
-             if kitting.sku_of(o.name) is not None}
+    sizes: dict[str, Vec3] = {}
+    for o in scene.objects:
+        sku = kitting.sku_of(o.name)
+        if sku is not None and sku not in sizes:
+            sizes[sku] = _local_size(o)
     tol = scene.tolerance
     for order in kitting.kits:
         design = kitting.design_of(order.kit)
@@ -162,6 +165,7 @@ def check_kitting(kitting: Kitting, scene: Scene) -> None:
             continue
         tray = scene.get(order.tray)
         places: list[tuple[str, Vec3]] = []
+        cells: dict[tuple[int, int], str] = {}
         for slot in design.slots:
             at = _apply(tray.transform, slot.point)
             turn = [[sum(r[i] * s[i][k] for i in range(3)) for k in range(3)]
@@ -175,12 +179,13 @@ def check_kitting(kitting: Kitting, scene: Scene) -> None:
                         f"{order.tray} (along {axis}, its part spans {at[k] - half[k]:.4f} to "
                         f"{at[k] + half[k]:.4f} m; the tray {tray.lo[k]:.4f} to "
                         f"{tray.hi[k]:.4f} m)", scene.source)
-            for other, there in places:
-                if abs(at[0] - there[0]) <= tol and abs(at[1] - there[1]) <= tol:
-                    raise ModelError(f"slots {other} and {slot.name} of kit design "
-                                     f"{design.name} are at one place", scene.source)
+            other = _near(cells, at, tol)
+            if other is not None:
+                raise ModelError(f"slots {other} and {slot.name} of kit design "
+                                 f"{design.name} are at one place", scene.source)
+            cells[_cell(at, tol)] = slot.name
             places.append((slot.name, at))
-        _one_per_slot(scene, order.kit, order.tray, places, tol)
+        _one_per_slot(scene, order.kit, order.tray, cells, tol)
 
 
 def _rows(m: Matrix4) -> tuple[Vec3, Vec3, Vec3]:
@@ -188,15 +193,25 @@ def _rows(m: Matrix4) -> tuple[Vec3, Vec3, Vec3]:
             (m[2][0], m[2][1], m[2][2]))
 
 
-def _one_per_slot(scene: Scene, kit: str, tray: str, places: list[tuple[str, Vec3]],
+def _cell(at: Sequence[float], tol: float) -> tuple[int, int]:
+    step = max(tol, 1e-9)
+    return (round(at[0] / step), round(at[1] / step))
+
+
+def _near(cells: dict[tuple[int, int], str], at: Sequence[float], tol: float) -> str | None:
+    """The slot within `tol` of `at` (x and y), if one is in `cells`."""
+    x, y = _cell(at, tol)
+    return next((cells[(x + i, y + j)] for i in (-1, 0, 1) for j in (-1, 0, 1)
+                 if (x + i, y + j) in cells), None)
+
+
+def _one_per_slot(scene: Scene, kit: str, tray: str, cells: dict[tuple[int, int], str],
                   tol: float) -> None:
     taken: dict[str, str] = {}
     for o in scene.objects:
         if o.ref not in (kit, tray) or o.name in (kit, tray):
             continue
-        x, y, _ = o.bottom
-        slot = next((n for n, at in places if abs(x - at[0]) <= tol and abs(y - at[1]) <= tol),
-                    None)
+        slot = _near(cells, o.point, tol)
         if slot is None:
             continue
         if slot in taken:

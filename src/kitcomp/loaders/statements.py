@@ -14,16 +14,24 @@ def read_instances(graph: Graph) -> Instances:
     classes: set[tuple[str, str]] = set()
     links: set[tuple[str, str, str]] = set()
     iris: set[tuple[str, str]] = set()
+    names: dict[str, str] = {}
+
+    def short(iri: str) -> str:  # the same few thousand IRIs, over and over
+        found = names.get(iri)
+        if found is None:
+            found = names[iri] = local_name(iri)
+        return found
+
     for s, p, o in graph.triples():
         if is_blank(s):
             continue
         if p == RDF_TYPE:
             if isinstance(o, str) and not o.startswith(_SKIPPED):
-                classes.add((local_name(s), local_name(o)))
-                iris.add((local_name(s), s))
+                classes.add((short(s), short(o)))
+                iris.add((short(s), s))
         elif not p.startswith(_SKIPPED):
-            value = str(o.value) if isinstance(o, Lit) else local_name(o)
+            value = str(o.value) if isinstance(o, Lit) else short(o)
             if isinstance(o, Lit) or not is_blank(o):
-                links.add((local_name(p), local_name(s), value))
+                links.add((short(p), short(s), value))
     return Instances(graph.source, tuple(sorted(classes)), tuple(sorted(links)),
                      tuple(sorted(iris)))

@@ -138,7 +138,8 @@ def _stated_and_derived(files: CellFiles, stated: Problem,
     facts = seen | kept | others | derived.facts
     origins = [Origin(a.text(), f"geometry of {init.source}: its spatial definition holds")
                for a in sorted(seen - stated_spatial)]
-    origins += [o for o in derived.origins if not _stated(o, stated)]
+    said = _said(stated)
+    origins += [o for o in derived.origins if o.item not in said]
     goal: set[Literal | Comparison] = set(stated.goal) | derived.goal
     problem = Problem(stated.name, stated.domain_name, stated.objects, tuple(sorted(facts)),
                       tuple(sorted(values.items())), tuple(sorted(goal, key=condition_key)))
@@ -161,12 +162,11 @@ def _values(stated: dict[FunctionTerm, float], derived: Mapping[FunctionTerm, fl
     return out, sorted(wrong)
 
 
-def _stated(origin: Origin, stated: Problem) -> bool:
-    """Whether a derived item is one the files state anyway (then it needs no origin)."""
-    item = origin.item
-    return (item in {a.text() for a in stated.init}
-            or item in {f"(= {t.text()} {_number(v)})" for t, v in stated.values}
-            or item in {f"goal {g.text()}" for g in stated.goal})
+def _said(stated: Problem) -> set[str]:
+    """The items the files state, as derived items are written (those need no origin)."""
+    return ({a.text() for a in stated.init}
+            | {f"(= {t.text()} {_number(v)})" for t, v in stated.values}
+            | {f"goal {g.text()}" for g in stated.goal})
 
 
 def _number(value: float) -> str:

@@ -52,6 +52,8 @@ class Rules:
         self.facts = {k: set(v) for k, v in facts.items()}
         self.instances = instances
         self._rows: dict[tuple[str, str], list[tuple[str, ...]]] = {}
+        self._index: dict[tuple[str, str, tuple[int, ...]],
+                          dict[tuple[str, ...], list[tuple[str, ...]]]] = {}
 
     def run(self) -> Derived:
         out = Derived()
@@ -70,6 +72,7 @@ class Rules:
             if self._typed(atom.args, params) and atom not in self.facts["init"]:
                 self.facts["init"].add(atom)
                 self._rows.pop(("init", rule.head), None)
+                self._drop_index("init", rule.head)
                 out.facts.add(atom)
                 out.origins.append(Origin(atom.text(), self._said(rule, b)))
 
@@ -126,10 +129,29 @@ class Rules:
             yield binding
             return
         atom, rest = body[0], body[1:]
-        for row in self.rows(atom):
+        for row in self.matching(atom, binding):
             extended = _unify(atom.args, row, binding)
             if extended is not None:
                 yield from self.solve(rest, extended)
+
+    def matching(self, atom: BodyAtom, binding: Binding) -> list[tuple[str, ...]]:
+        """The rows of `atom` that agree with `binding` on its bound arguments (looked up in an
+        index by those positions, built on first use: a join, not a scan, per binding)."""
+        bound = tuple(i for i, a in enumerate(atom.args)
+                      if not a.startswith("?") or a in binding)
+        rows = self.rows(atom)
+        if not bound:
+            return rows
+        key = (atom.source, atom.name, bound)
+        index = self._index.get(key)
+        if index is None:
+            index = {}
+            for row in rows:
+                if len(row) == len(atom.args):
+                    index.setdefault(tuple(row[i] for i in bound), []).append(row)
+            self._index[key] = index
+        wanted = tuple(binding.get(atom.args[i], atom.args[i]) for i in bound)
+        return index.get(wanted, [])
 
     def rows(self, atom: BodyAtom) -> list[tuple[str, ...]]:
         """The tuples an atom's name stands for in its file."""
@@ -149,6 +171,10 @@ class Rules:
                              "property (two arguments)")
         self._rows[key] = rows
         return rows
+
+    def _drop_index(self, source: str, name: str) -> None:
+        for key in [k for k in self._index if k[:2] == (source, name)]:
+            del self._index[key]
 
     # ------------------------------------------------------------------ lookups
     def _predicate(self, rule: Rule) -> PredicateDef:

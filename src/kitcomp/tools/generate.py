@@ -1,8 +1,11 @@
-"""A workcell generator: init and goal instance files (OWL/XML) for a kitting cell of any size.
+"""A workcell generator: init and goal instance files (RDF/XML) for a kitting cell of any size.
 
-The files have the form of examples/a2b2c1: the cell's objects as individuals of Kitting classes,
-the initial state as predicate and function occurrences, the goal as predicate occurrences and
-FunctionBool comparisons (seed section 4.3.2).
+The init file is the workstation (kitcomp.tools.layout): every object posed and shaped, the
+stock-keeping units with the grippers that handle them, the kit design with a slot for every
+part; the facts of the initial state are derived from it when it is loaded (its geometry and
+ontologies/kitting.rules), as for examples/a2b2c1. The goal file holds the goal as predicate
+occurrences and FunctionBool comparisons (seed section 4.3.2): every kit in the finished-kit
+receiver, complete.
 """
 
 from __future__ import annotations
@@ -16,8 +19,8 @@ from xml.sax.saxutils import quoteattr
 from kitcomp.errors import KitcompError
 from kitcomp.fileio import write_texts
 from kitcomp.loaders.vocab import KIT, SOAP
+from kitcomp.tools.layout import PART, Layout, Placed, Vec3, lay_out
 
-XSD_DECIMAL = "http://www.w3.org/2001/XMLSchema#decimal"
 CELL_BASE = "https://kitcomp.org/cells/"
 
 
@@ -95,153 +98,202 @@ def spec_for(part_types: int, parts_per_kit: int, kits: int, name: str = "") -> 
     return spec if name else CellSpec(f"{spec.design}x{kits}", per_kit, kits)
 
 
-class _OwlXml:
-    """OWL/XML text for one instance file."""
+XSD = "http://www.w3.org/2001/XMLSchema#"
+#: The X and Z axes of every pose of a generated cell: the world's (one individual each).
+X_AXIS, Z_AXIS = "x_axis", "z_axis"
 
-    def __init__(self, ontology_iri: str, cell_ns: str, label: str) -> None:
+
+class _RdfXml:
+    """RDF/XML text for one instance file (owlready2 reads it straight, the fastest syntax)."""
+
+    def __init__(self, ontology_iri: str, cell_iri: str, label: str) -> None:
         self.lines = [
             '<?xml version="1.0" encoding="utf-8"?>',
-            '<Ontology xmlns="http://www.w3.org/2002/07/owl#"'
-            f" ontologyIRI={quoteattr(ontology_iri)}>",
-            f'    <Prefix name="kit" IRI="{KIT}"/>',
-            f'    <Prefix name="soap" IRI="{SOAP}"/>',
-            f"    <Prefix name=\"cell\" IRI={quoteattr(cell_ns)}/>",
-            '    <Prefix name="rdfs" IRI="http://www.w3.org/2000/01/rdf-schema#"/>',
-            "    <Import>https://kitcomp.org/ontologies/soap</Import>",
-            '    <Annotation><AnnotationProperty abbreviatedIRI="rdfs:label"/>'
-            f"<Literal>{label}</Literal></Annotation>",
+            '<rdf:RDF xmlns:rdf="http://www.w3.org/1999/02/22-rdf-syntax-ns#"',
+            '         xmlns:rdfs="http://www.w3.org/2000/01/rdf-schema#"',
+            '         xmlns:owl="http://www.w3.org/2002/07/owl#"',
+            f'         xmlns:kit="{KIT}" xmlns:soap="{SOAP}"',
+            f"         xml:base={quoteattr(cell_iri)}>",
+            f"  <owl:Ontology rdf:about={quoteattr(ontology_iri)}>",
+            f"    <rdfs:label>{label}</rdfs:label>",
+            '    <owl:imports rdf:resource="https://kitcomp.org/ontologies/soap"/>',
+            "  </owl:Ontology>",
         ]
 
-    def individual(self, name: str, cls: str, comment: str = "") -> None:
-        self.lines.append(
-            f'    <Declaration><NamedIndividual abbreviatedIRI="cell:{name}"/></Declaration>')
-        self.lines.append(f'    <ClassAssertion><Class abbreviatedIRI="{cls}"/>'
-                          f'<NamedIndividual abbreviatedIRI="cell:{name}"/></ClassAssertion>')
-        if comment:
-            self.lines.append(
-                '    <AnnotationAssertion><AnnotationProperty abbreviatedIRI="rdfs:comment"/>'
-                f"<AbbreviatedIRI>cell:{name}</AbbreviatedIRI><Literal>{comment}</Literal>"
-                "</AnnotationAssertion>")
-
-    def link(self, prop: str, subject: str, obj: str) -> None:
-        self.lines.append(
-            f'    <ObjectPropertyAssertion><ObjectProperty abbreviatedIRI="{prop}"/>'
-            f'<NamedIndividual abbreviatedIRI="cell:{subject}"/>'
-            f'<NamedIndividual abbreviatedIRI="cell:{obj}"/></ObjectPropertyAssertion>')
-
-    def value(self, prop: str, subject: str, literal: str, datatype: str = "") -> None:
-        dt = f" datatypeIRI={quoteattr(datatype)}" if datatype else ""
-        self.lines.append(
-            f'    <DataPropertyAssertion><DataProperty abbreviatedIRI="{prop}"/>'
-            f'<NamedIndividual abbreviatedIRI="cell:{subject}"/>'
-            f"<Literal{dt}>{literal}</Literal></DataPropertyAssertion>")
+    def individual(self, name: str, cls: str, *body: str, comment: str = "") -> None:
+        """An individual of `cls` ("kit:Part") with property elements `body`."""
+        note = [f"    <rdfs:comment>{comment}</rdfs:comment>"] if comment else []
+        self.lines += [f'  <{cls} rdf:about="#{name}">', *note, *body, f"  </{cls}>"]
 
     def predicate(self, prefix: str, kind: str, *args: str) -> str:
         name = ".".join((prefix, kind, *args))
-        self.individual(name, f"soap:{kind}")
-        for prop, arg in zip(("Target", "Reference"), args, strict=False):
-            self.link(f"soap:hasPredicate_{prop}Parameter", name, arg)
-        return name
-
-    def function(self, prefix: str, kind: str, *args: str) -> str:
-        name = ".".join((prefix, kind, *args))
-        self.individual(name, f"soap:{kind}")
-        for prop, arg in zip(("Target", "Reference"), args, strict=False):
-            self.link(f"soap:hasFunction_{prop}Parameter", name, arg)
+        self.individual(name, f"soap:{kind}", *(
+            f'    <soap:hasPredicate_{prop}Parameter rdf:resource="#{arg}"/>'
+            for prop, arg in zip(("Target", "Reference"), args, strict=False)))
         return name
 
     def text(self) -> str:
-        return "\n".join([*self.lines, "</Ontology>", ""])
+        return "\n".join([*self.lines, "</rdf:RDF>", ""])
 
 
-def _objects(doc: _OwlXml, spec: CellSpec) -> None:
-    doc.individual("robot_1", "kit:Robot", "The kitting robot.")
-    doc.individual("work_table_1", "kit:WorkTable", "Where kits are built.")
-    doc.individual("changing_station_1", "kit:EndEffectorChangingStation")
-    for tool, cls in (("part_gripper", "kit:VacuumEffectorSingleCup"),
-                      ("tray_gripper", "kit:VacuumEffectorMultiCup")):
-        doc.individual(tool, cls)
-        doc.individual(f"{tool}_holder", "kit:EndEffectorHolder")
-        doc.link("kit:hasEndEffectorHolder_EndEffector", f"{tool}_holder", tool)
-        doc.link("kit:hasEndEffectorChangingStation_EndEffectorHolder", "changing_station_1",
-                 f"{tool}_holder")
-    doc.individual("empty_kit_tray_supply", "kit:LargeBoxWithEmptyKitTrays")
-    doc.individual("finished_kit_receiver", "kit:LargeBoxWithKits")
-    doc.individual("sku_kit_tray", "kit:StockKeepingUnit")
-    doc.individual(f"kit_design_{spec.design}", "kit:KitDesign")
-    doc.link("kit:hasKitDesign_KitTraySku", f"kit_design_{spec.design}", "sku_kit_tray")
-    for i, kit in enumerate(spec.kit_names(), start=1):
-        doc.individual(f"kit_tray_{i}", "kit:KitTray")
-        doc.link("kit:hasSkuObject_Sku", f"kit_tray_{i}", "sku_kit_tray")
-        doc.link("kit:hasLargeBoxWithEmptyKitTrays_KitTray", "empty_kit_tray_supply",
-                 f"kit_tray_{i}")
-        doc.individual(kit, "kit:Kit")
-        doc.link("kit:hasKit_Tray", kit, f"kit_tray_{i}")
-        doc.link("kit:hasKit_Design", kit, f"kit_design_{spec.design}")
-    for letter, count in spec.per_kit:
-        tray, sku = f"part_{letter}_tray", f"sku_part_{letter}"
-        doc.individual(sku, "kit:StockKeepingUnit")
-        doc.individual(tray, "kit:PartsTray")
-        for n in range(1, spec.tray_stock(count) + 1):
-            part = f"part_{letter}_{n}"
-            doc.individual(part, "kit:Part")
-            doc.link("kit:hasSkuObject_Sku", part, sku)
+def link(prop: str, obj: str, indent: int = 4) -> str:
+    """`<prop rdf:resource="#obj"/>`: a link to an individual of the cell."""
+    return f'{" " * indent}<{prop} rdf:resource="#{obj}"/>'
 
 
-def _init_facts(doc: _OwlXml, spec: CellSpec) -> None:
-    fact = doc.predicate
-    fact("init", "robot-with-no-endeffector", "robot_1")
-    fact("init", "worktable-empty", "work_table_1")
-    fact("init", "part-not-searched")
-    fact("init", "lbwekt-not-empty", "empty_kit_tray_supply")
-    fact("init", "lbwk-not-full", "finished_kit_receiver")
-    for tool in ("part_gripper", "tray_gripper"):
-        fact("init", "endeffector-location-endeffectorholder", tool, f"{tool}_holder")
-        fact("init", "endeffectorholder-holds-endeffector", f"{tool}_holder", tool)
-        fact("init", "endeffectorholder-location-changingstation", f"{tool}_holder",
-             "changing_station_1")
-    for i, kit in enumerate(spec.kit_names(), start=1):
-        fact("init", "kittray-location-lbwekt", f"kit_tray_{i}", "empty_kit_tray_supply")
-        fact("init", "endeffector-type-kittray", "tray_gripper", f"kit_tray_{i}")
-        fact("init", "endeffector-type-kit", "tray_gripper", kit)
-        fact("init", "kit-kittray", kit, f"kit_tray_{i}")
-    for letter, count in spec.per_kit:
-        tray = f"part_{letter}_tray"
-        fact("init", "partstray-not-empty", tray)
-        stock = doc.function("init", "quantity-partstray", tray)
-        doc.value("soap:hasFunction_Value", stock, str(spec.tray_stock(count)), XSD_DECIMAL)
-        for n in range(1, spec.tray_stock(count) + 1):
-            part = f"part_{letter}_{n}"
-            fact("init", "part-location-partstray", part, tray)
-            fact("init", "origin-part", part, tray)
-            fact("init", "endeffector-type-part", "part_gripper", part)
-        for kit in spec.kit_names():
-            for kind, value in (("capacity-kit", count), ("quantity-kit", 0)):
-                name = doc.function("init", kind, kit, tray)
-                doc.value("soap:hasFunction_Value", name, str(value), XSD_DECIMAL)
+def value(prop: str, number: float, indent: int = 4) -> str:
+    """`<prop rdf:datatype="xsd:decimal">number</prop>`."""
+    text = f"{number:.9f}".rstrip("0").rstrip(".")
+    text = "0" if text in ("", "-0") else text
+    return f'{" " * indent}<{prop} rdf:datatype="{XSD}decimal">{text}</{prop}>'
 
 
-def _goal(doc: _OwlXml, spec: CellSpec) -> None:
+def _vector(prop: str, name: str, components: Vec3, names: tuple[str, str, str],
+            cls: str, indent: int) -> list[str]:
+    pad = " " * indent
+    return [f"{pad}<{prop}>", f'{pad}  <kit:{cls} rdf:about="#{name}">',
+            *(value(f"kit:has{cls}_{c}", v, indent + 4)
+              for c, v in zip(names, components, strict=True)),
+            f"{pad}  </kit:{cls}>", f"{pad}</{prop}>"]
+
+
+def pose(name: str, ref: str, point: Vec3) -> list[str]:
+    """`name`'s primary location: a pose relative to `ref`, its axes along the reference's."""
+    return ["    <kit:hasSolidObject_PrimaryLocation>",
+            f'      <kit:PoseOnlyLocation rdf:about="#{name}_location">',
+            link("kit:hasPhysicalLocation_RefObject", ref, 8),
+            *_vector("kit:hasPoseLocation_Point", f"{name}_point", point, ("X", "Y", "Z"),
+                     "Point", 8),
+            link("kit:hasPoseLocation_XAxis", X_AXIS, 8),
+            link("kit:hasPoseLocation_ZAxis", Z_AXIS, 8),
+            "      </kit:PoseOnlyLocation>", "    </kit:hasSolidObject_PrimaryLocation>"]
+
+
+def shape(prop: str, name: str, box: Vec3 | None = None,
+          cylinder: tuple[float, float] | None = None, open_top: bool = False) -> list[str]:
+    """A shape design nested under `prop`: a box (length, width, height) or a cylinder
+    (diameter, height)."""
+    top = f'        <kit:has{{}}_HasTop rdf:datatype="{XSD}boolean">' \
+          f'{"false" if open_top else "true"}</kit:has{{}}_HasTop>'
+    if box is not None:
+        body = [value(f"kit:hasBoxyShape_{d}", v, 8)
+                for d, v in zip(("Length", "Width", "Height"), box, strict=True)]
+        cls = "BoxyShape"
+    else:
+        assert cylinder is not None
+        body = [value("kit:hasCylindricalShape_Diameter", cylinder[0], 8),
+                value("kit:hasCylindricalShape_Height", cylinder[1], 8)]
+        cls = "CylindricalShape"
+    return [f"    <{prop}>", f'      <kit:{cls} rdf:about="#{name}">', *body,
+            top.format(cls, cls), f"      </kit:{cls}>", f"    </{prop}>"]
+
+
+def _skus(doc: _RdfXml, spec: CellSpec, layout: Layout) -> None:
+    """The stock-keeping units: their shapes and the grippers that handle their objects."""
+    doc.individual("sku_kit_tray", "kit:StockKeepingUnit",
+                   *shape("kit:hasStockKeepingUnit_Shape", "shape_sku_kit_tray",
+                          box=layout.kit_tray, open_top=True),
+                   link("kit:hasStockKeepingUnit_EndEffectorRef", "tray_gripper"))
+    for letter, _ in spec.per_kit:
+        doc.individual(f"sku_part_{letter}", "kit:StockKeepingUnit",
+                       *shape("kit:hasStockKeepingUnit_Shape", f"shape_sku_part_{letter}",
+                              box=PART),
+                       link("kit:hasStockKeepingUnit_EndEffectorRef", "part_gripper"))
+        doc.individual(f"sku_part_{letter}_tray", "kit:StockKeepingUnit",
+                       *shape("kit:hasStockKeepingUnit_Shape", f"shape_sku_part_{letter}_tray",
+                              box=layout.parts_trays[letter], open_top=True))
+
+
+def _design(doc: _RdfXml, spec: CellSpec, layout: Layout) -> None:
+    """The kit design: its tray's SKU and a slot (SKU, pose on the tray) for every part."""
+    design = f"kit_design_{spec.design}"
+    slots = [f"slot_{spec.design}_{i}" for i in range(1, len(layout.slots) + 1)]
+    doc.individual(design, "kit:KitDesign", link("kit:hasKitDesign_KitTraySku", "sku_kit_tray"),
+                   *(link("kit:hasKitDesign_PartRefAndPose", s) for s in slots))
+    for slot, (letter, point) in zip(slots, layout.slots, strict=True):
+        doc.individual(slot, "kit:PartRefAndPose", link("kit:hasPartRefAndPose_Sku",
+                                                        f"sku_part_{letter}"),
+                       *_vector("kit:hasPartRefAndPose_Point", f"{slot}_point", point,
+                                ("X", "Y", "Z"), "Point", 4),
+                       link("kit:hasPartRefAndPose_XAxis", X_AXIS),
+                       link("kit:hasPartRefAndPose_ZAxis", Z_AXIS))
+
+
+def _objects(doc: _RdfXml, spec: CellSpec, layout: Layout) -> None:
+    """Every object of the workstation, where it is and what shapes it."""
+    for axis, components in ((X_AXIS, (1.0, 0.0, 0.0)), (Z_AXIS, (0.0, 0.0, 1.0))):
+        doc.individual(axis, "kit:Vector", *(value(f"kit:hasVector_{c}", v) for c, v in zip(
+            "IJK", components, strict=True)), comment="A direction the poses share.")
+    doc.individual("kitting_workstation_1", "kit:KittingWorkstation",
+                   "    <kit:hasKittingWorkstation_LengthUnit>meter"
+                   "</kit:hasKittingWorkstation_LengthUnit>",
+                   comment="The workstation: the world frame of its objects.")
+    holders = {"part_gripper": "part_gripper_holder", "tray_gripper": "tray_gripper_holder"}
+    for o in layout.objects:
+        body = pose(o.name, o.ref or "kitting_workstation_1", o.point)
+        if o.cls in ("WorkTable", "BoxyObject") and o.box is not None:
+            body += [value(f"kit:hasBoxyObject_{d}", v)
+                     for d, v in zip(("Length", "Width", "Height"), o.box, strict=True)]
+        elif o.box is not None or o.cylinder is not None:
+            body += shape("kit:hasSolidObject_InternalShape", f"shape_{o.name}", o.box,
+                          o.cylinder, o.open_top)
+        body += _links(o, spec, holders)
+        doc.individual(o.name, f"kit:{o.cls}", *body, comment=o.comment)
+
+
+def _links(o: Placed, spec: CellSpec, holders: dict[str, str]) -> list[str]:
+    """What an object names besides its place: its SKU, its kit's tray and design, the
+    gripper a holder holds, the holders a station has."""
+    if o.cls == "Part":
+        return [link("kit:hasSkuObject_Sku", f"sku_part_{o.name.split('_')[1]}")]
+    if o.cls == "PartsTray":
+        letter = o.name.split("_")[1]
+        return [link("kit:hasSkuObject_Sku", f"sku_part_{letter}_tray"),
+                link("kit:hasPartsTray_PartSku", f"sku_part_{letter}")]
+    if o.cls == "KitTray":
+        return [link("kit:hasSkuObject_Sku", "sku_kit_tray")]
+    if o.cls == "Kit":
+        return [link("kit:hasKit_Tray", o.ref), link("kit:hasKit_Design",
+                                                      f"kit_design_{spec.design}")]
+    if o.cls == "EndEffectorHolder":
+        tool = next(t for t, h in holders.items() if h == o.name)
+        return [link("kit:hasEndEffectorHolder_EndEffector", tool)]
+    if o.cls == "EndEffectorChangingStation":
+        return [link("kit:hasEndEffectorChangingStation_EndEffectorHolder", h)
+                for h in sorted(holders.values())]
+    return []
+
+
+def _goal(doc: _RdfXml, spec: CellSpec) -> None:
+    """Every kit in the finished-kit receiver, holding what its design asks for."""
     for kit in spec.kit_names():
         doc.predicate("goal", "kit-location-lbwk", kit, "finished_kit_receiver")
         for letter, _ in spec.per_kit:
             tray = f"part_{letter}_tray"
-            name = f"goal.{kit}.{tray}.complete"
-            doc.individual(name, "soap:FunctionBool")
-            doc.value("soap:hasFunctionBool_Comparator", name, "=")
-            left = doc.function("goal", "quantity-kit", kit, tray)
-            right = doc.function("goal", "capacity-kit", kit, tray)
-            doc.link("soap:hasFunctionBool_LeftFunction", name, left)
-            doc.link("soap:hasFunctionBool_RightFunction", name, right)
+            left, right = (f"goal.{kind}.{kit}.{tray}" for kind in ("quantity-kit",
+                                                                     "capacity-kit"))
+            doc.individual(f"goal.{kit}.{tray}.complete", "soap:FunctionBool",
+                           "    <soap:hasFunctionBool_Comparator>=</soap:hasFunctionBool_"
+                           "Comparator>",
+                           link("soap:hasFunctionBool_LeftFunction", left),
+                           link("soap:hasFunctionBool_RightFunction", right))
+            for name, kind in ((left, "quantity-kit"), (right, "capacity-kit")):
+                doc.individual(name, f"soap:{kind}",
+                               link("soap:hasFunction_TargetParameter", kit),
+                               link("soap:hasFunction_ReferenceParameter", tray))
 
 
 def cell_texts(spec: CellSpec, base: str = CELL_BASE) -> dict[str, str]:
-    """The init.owl and goal.owl texts of `spec`."""
+    """The init.owl and goal.owl texts of `spec`: the workstation (every object posed and
+    shaped, the SKUs and the kit design) and the goal."""
     cell_iri = f"{base}{spec.name}"
-    init = _OwlXml(f"{cell_iri}/init", f"{cell_iri}#", "kitting-problem")
-    _objects(init, spec)
-    _init_facts(init, spec)
-    goal = _OwlXml(f"{cell_iri}/goal", f"{cell_iri}#", "kitting-goal")
+    layout = lay_out(spec.per_kit, spec.kit_names(),
+                     {letter: spec.tray_stock(n) for letter, n in spec.per_kit})
+    init = _RdfXml(f"{cell_iri}/init", cell_iri, "kitting-problem")
+    _skus(init, spec, layout)
+    _design(init, spec, layout)
+    _objects(init, spec, layout)
+    goal = _RdfXml(f"{cell_iri}/goal", cell_iri, "kitting-goal")
     _goal(goal, spec)
     return {"init.owl": init.text(), "goal.owl": goal.text()}
 

@@ -68,8 +68,18 @@ def _geometry_in(graph: Graph, path: Path) -> None:
 
 def located(graph: Graph) -> list[str]:
     """The individuals of `graph` that have a primary location (its objects with geometry)."""
-    return sorted({s for s, p, _ in graph.triples()
-                   if not is_blank(s) and local_name(p) == PRIMARY_LOCATION})
+    ends = ("#" + PRIMARY_LOCATION, "/" + PRIMARY_LOCATION)
+    props: dict[str, bool] = {}
+    found = []
+    for s in graph.iter_subjects():
+        for p in graph.predicates(s):
+            known = props.get(p)
+            if known is None:
+                known = props[p] = p.endswith(ends)
+            if known and not is_blank(s):
+                found.append(s)
+                break
+    return sorted(found)
 
 
 def workstation_tree(graph: Graph, source: str) -> Any:
@@ -96,21 +106,38 @@ class _Tree:
         self.etree = etree
         self.graph = graph
         self.done: set[str] = set()
+        self.names: dict[str, str] = {}
+        #: Each property's child element name ("" for a property that is no attribute).
+        self.tags: dict[str, str] = {}
+
+    def name(self, iri: str) -> str:
+        """`iri`'s local name (the same IRIs come back thousands of times)."""
+        found = self.names.get(iri)
+        if found is None:
+            found = self.names[iri] = local_name(iri)
+        return found
+
+    def tag(self, prop: str) -> str:
+        found = self.tags.get(prop)
+        if found is None:
+            name = self.name(prop)
+            found = name.split("_", 1)[1] if name.startswith("has") and "_" in name else ""
+            self.tags[prop] = found
+        return found
 
     def element(self, tag: str, iri: str, path: set[str], depth: int) -> Any:
         e = self.etree.Element(tag)
-        classes = [local_name(t) for t in self.graph.types(iri) if t != NAMED_INDIVIDUAL]
+        classes = [self.name(t) for t in self.graph.types(iri) if t != NAMED_INDIVIDUAL]
         if classes:
             e.set(XSI_TYPE, f"{min(classes)}Type")
-        self.etree.SubElement(e, "Name").text = local_name(iri)
+        self.etree.SubElement(e, "Name").text = self.name(iri)
         self.done.add(iri)
-        for prop in sorted(self.graph.predicates(iri), key=lambda p: (local_name(p), p)):
-            name = local_name(prop)
-            if not name.startswith("has") or "_" not in name:
-                continue
-            child = name.split("_", 1)[1]
-            for value in self.graph.objects(iri, prop):
-                self._child(e, child, value, path | {iri}, depth)
+        inner = path | {iri}
+        for prop in sorted(self.graph.predicates(iri), key=lambda p: (self.name(p), p)):
+            child = self.tag(prop)
+            if child:
+                for value in self.graph.objects(iri, prop):
+                    self._child(e, child, value, inner, depth)
         return e
 
     def _child(self, parent: Any, tag: str, value: Any, path: set[str], depth: int) -> None:
@@ -118,7 +145,7 @@ class _Tree:
             self.etree.SubElement(parent, tag).text = _text(value.value)
         elif tag in REFERENCES or value in self.done or value in path or is_blank(value) \
                 or depth >= MAX_DEPTH:
-            self.etree.SubElement(parent, f"{tag}Name").text = local_name(value)
+            self.etree.SubElement(parent, f"{tag}Name").text = self.name(value)
         else:
             parent.append(self.element(tag, value, path, depth + 1))
 

@@ -142,6 +142,8 @@ class _SceneReader:
         self.root = root
         self.path = path
         self.classes = _class_table(model)
+        #: Each element's first child of each name, found when first asked for.
+        self.kids: dict[Any, dict[str, Any]] = {}
         self.by_name: dict[str, Any] = {}
         for element in root.iter():
             if isinstance(element.tag, str):
@@ -156,9 +158,18 @@ class _SceneReader:
 
     # -- element access
 
-    @staticmethod
-    def _child(element: Any, name: str) -> Any:
-        return next((c for c in children(element) if local_name(c) == name), None)
+    def _child(self, element: Any, name: str) -> Any:
+        """`element`'s first child element called `name`, whatever its namespace (a schema's
+        local elements may be unqualified); each element's children are looked at once."""
+        kids = self.kids.get(element)
+        if kids is None:
+            kids = {}
+            for c in element:
+                tag = c.tag
+                if isinstance(tag, str):
+                    kids.setdefault(tag.rsplit("}", 1)[-1] if "}" in tag else tag, c)
+            self.kids[element] = kids
+        return kids.get(name)
 
     def _where(self, element: Any, name: str = "") -> str:
         return f"{self.path}{_line(element.sourceline)}" + (f" (object {name})" if name else "")
