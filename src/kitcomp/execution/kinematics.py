@@ -126,50 +126,77 @@ class Kinematics:
 
     def __init__(self, cell: Cell, scene: Scene, tool: str | None = None,
                  held: str | None = None) -> None:
-        self.cell, self.scene = cell, scene
+        self.cell = cell
         self.knowledge = cell.knowledge
         self.tool, self.held = tool, held
+        self._base = scene
+        self._objects = {o.name: o for o in scene.objects}
+        self._children: dict[str, set[str]] = {}
+        for o in scene.objects:
+            self._children.setdefault(o.ref, set()).add(o.name)
+        self._built: Scene | None = scene
+        #: A kit and the tray it is built on: one body while they share one box.
+        self._bodies: dict[str, set[str]] = {}
+        for order in cell.kitting.kits:
+            if order.kit in self._objects and order.tray in self._objects:
+                self._bodies.setdefault(order.kit, set()).add(order.tray)
+                self._bodies.setdefault(order.tray, set()).add(order.kit)
         robots = [o.name for o in scene.objects if self.knowledge.tree.is_a(o.cls, ROBOT)]
         if len(robots) > 1:
             raise ModelError(f"the cell has {len(robots)} robots ({', '.join(robots)}); "
                              "one robot is supported", scene.source)
         self.robot = robots[0] if robots else None
 
+    @property
+    def scene(self) -> Scene:
+        """The scene as the plan has left it so far."""
+        if self._built is None:
+            self._built = replace(self._base, objects=tuple(self._objects.values()))
+        return self._built
+
     # ------------------------------------------------------------------ objects
     def get(self, name: str, step: PlanStep | None = None, number: int = 0) -> SceneObject:
         """Object `name` where the plan has put it so far."""
-        if not self.scene.has(name):
+        found = self._objects.get(name)
+        if found is None:
             what = f"step {number} {step.text()}: " if step is not None and number else (
                 f"{step.text()}: " if step is not None else "")
             source = self.cell.scene.source if self.cell.scene is not None else \
                 self.cell.provenance.init
             raise ModelError(f"{what}{name} has no geometry in this cell (no pose and shape), "
                              "so the robot cannot be sent to it", source)
-        return self.scene.get(name)
+        return found
 
     def _same_body(self, a: SceneObject, b: SceneObject) -> bool:
-        t = self.scene.tolerance
+        t = self._base.tolerance
         return all(abs(x - y) <= t for x, y in zip(a.lo + a.hi, b.lo + b.hi, strict=True))
 
     def _group(self, name: str) -> set[str]:
-        """`name`, every object posed relative to it, and every other name for the same body
-        (a kit and the tray it is built on share one box), directly or through others."""
-        group = {name}
-        grew = True
-        while grew:
-            grew = False
-            members = [self.scene.get(g) for g in group]
-            for o in self.scene.objects:
-                if o.name not in group and (o.ref in group or any(
-                        self._same_body(o, m) for m in members)):
-                    group.add(o.name)
-                    grew = True
+        """`name`, every object posed relative to it, and the object it is posed on or the kit
+        or tray it is built with when both are one body (a kit and its tray share one box),
+        through each other."""
+        group, todo = {name}, [name]
+        while todo:
+            o = self._objects[todo.pop()]
+            near = set(self._children.get(o.name, ()))
+            for other in (o.ref, *self._bodies.get(o.name, ())):
+                body = self._objects.get(other)
+                if body is not None and self._same_body(o, body):
+                    near.add(other)
+            for n in near - group:
+                group.add(n)
+                todo.append(n)
         return group
 
     def _update(self, changed: dict[str, SceneObject]) -> None:
+        for name, o in changed.items():
+            before = self._objects[name]
+            if before.ref != o.ref:
+                self._children.get(before.ref, set()).discard(name)
+                self._children.setdefault(o.ref, set()).add(name)
+            self._objects[name] = o
         if changed:
-            self.scene = replace(self.scene, objects=tuple(changed.get(o.name, o)
-                                                           for o in self.scene.objects))
+            self._built = None
 
     def _move(self, names: set[str], d: Vec) -> None:
         """Shift `names` by `d`; what one of them was declared in or on stays behind, so the
@@ -177,7 +204,7 @@ class Kinematics:
         if names and d != (0.0, 0.0, 0.0):
             moved = {}
             for n in names:
-                o = _shift(self.scene.get(n), d)
+                o = _shift(self._objects[n], d)
                 kept = tuple(pair for pair in o.declared if pair[1] in names)
                 moved[n] = replace(o, declared=kept) if kept != o.declared else o
             self._update(moved)
@@ -186,7 +213,7 @@ class Kinematics:
         """From now on `name` is posed relative to `dest` (in it, on it, or only beside it), and
         moves with it."""
         declared = ((how, dest),) if how is not None else ()
-        self._update({name: replace(self.scene.get(name), ref=dest, declared=declared)})
+        self._update({name: replace(self._objects[name], ref=dest, declared=declared)})
 
     def _carried(self) -> set[str]:
         carried = {self.robot} if self.robot is not None else set()
@@ -206,9 +233,8 @@ class Kinematics:
 
     def vacuum(self) -> bool:
         """Whether the tool grasps by suction (also when no tool is known)."""
-        if self.tool is None or not self.scene.has(self.tool):
-            return True
-        return self.knowledge.tree.is_a(self.scene.get(self.tool).cls, VACUUM_EFFECTOR)
+        tool = self._objects.get(self.tool) if self.tool is not None else None
+        return tool is None or self.knowledge.tree.is_a(tool.cls, VACUUM_EFFECTOR)
 
     def is_container(self, o: SceneObject) -> bool:
         """Whether things are put into `o` (a kit, a box, a tray) rather than onto it."""
@@ -258,9 +284,9 @@ class Kinematics:
                                                                setting=grasp)])
         self._robot_to(add(target.top, (0.0, 0.0, APPROACH)))
         self.held = target.name
+        lifted = self._group(target.name)
         self._rest(target.name, self.robot or target.ref, None)  # hangs from the robot now
-        self._move(self._group(target.name),
-                   sub(add(target.top, (0.0, 0.0, APPROACH)), target.top))
+        self._move(lifted, sub(add(target.top, (0.0, 0.0, APPROACH)), target.top))
         return commands
 
     def _place(self, dest: SceneObject, number: int, drop: bool,
@@ -282,7 +308,7 @@ class Kinematics:
         else:
             self._update({held.name: placed})
         self._rest(held.name, dest.name, None if drop else ("In" if inside else "On"))
-        top = self.scene.get(held.name).top
+        top = self._objects[held.name].top
         commands = _down_and_up(top, number, [Command("SetEndEffector", number,
                                                       setting=release)])
         self.held = None
@@ -298,10 +324,10 @@ class Kinematics:
         sku = kitting.sku_of(held.name)
         if order is None or design is None or sku is None:
             return None
-        frame = self.scene.get(order.tray) if self.scene.has(order.tray) else dest
-        tol = self.scene.tolerance
-        taken = [o.point for o in self.scene.objects
-                 if o.ref in (order.kit, order.tray) and o.name != held.name]
+        frame = self._objects.get(order.tray, dest)
+        tol = self._base.tolerance
+        taken = [self._objects[n].point for ref in (order.kit, order.tray)
+                 for n in self._children.get(ref, ()) if n != held.name]
         for slot in design.slots:
             at = _apply(frame.transform, slot.point)
             if slot.sku == sku and not any(
@@ -313,9 +339,9 @@ class Kinematics:
         """The centre of the first free place on `dest`'s floor for `held`, row by row (its
         centre when none is free: on top of what is there)."""
         size = (held.hi[0] - held.lo[0], held.hi[1] - held.lo[1])
-        tol = self.scene.tolerance
+        tol = self._base.tolerance
         body = self._group(dest.name) | self._group(held.name)
-        floor = [o for o in self.scene.objects if o.name not in body
+        floor = [o for o in self._objects.values() if o.name not in body
                  and abs(o.lo[2] - dest.lo[2]) <= tol and _overlap(dest.lo, dest.hi, o, 0.0)]
         steps = [max(int((dest.hi[k] - dest.lo[k] - GAP) // (size[k] + GAP)), 0)
                  for k in range(2)]

@@ -72,10 +72,18 @@ class Monitor:
         self.spatial = {d.name for d in knowledge.spatial.predicates}
         self.report = Report()
         self._recovered_here = -1
+        self._last: Evaluator | None = None
 
     def _check(self, scene: Scene, step: PlanStep, phase: str) -> list[Check]:
-        return run_checks(Evaluator(self.knowledge, scene),
-                          action_literals(self.knowledge, step, phase), False)
+        return run_checks(self._evaluator(scene), action_literals(self.knowledge, step, phase),
+                          False)
+
+    def _evaluator(self, scene: Scene) -> Evaluator:
+        """The truth tables of `scene`: a step's effects and the next step's preconditions are
+        checked on the same scene, with the same tables."""
+        if self._last is None or self._last.scene is not scene:
+            self._last = Evaluator(self.knowledge, scene)
+        return self._last
 
     def _apply(self, state: State, step: PlanStep, failed: bool) -> State:
         """The state after `step`; after a failed one only its bookkeeping literals count."""

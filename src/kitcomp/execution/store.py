@@ -35,6 +35,13 @@ class Checkpoint:
     plans: list[list[dict[str, Any]]]
 
 
+def _fast_commits(db: sqlite3.Connection) -> None:
+    """A commit after each step without waiting for the disk each time (a wait of 15-20 ms: a
+    3,000-step run spent a minute in it). The database stays whole if the process dies; a
+    system crash or power cut may damage it, and --resume refuses a damaged world model."""
+    db.execute("PRAGMA synchronous=OFF")
+
+
 class Store:
     """The run in an SQLite file: the state after each step, and the step records."""
 
@@ -47,6 +54,7 @@ class Store:
         try:
             path.unlink(missing_ok=True)
             db = sqlite3.connect(path)
+            _fast_commits(db)
             db.executescript(_SCHEMA)
         except (OSError, sqlite3.Error) as e:
             raise KitcompError(f"cannot create the world model database: {e}", str(path)) from None
@@ -69,12 +77,15 @@ class Store:
         return cls(path, db)
 
     def save(self, record: StepRecord | None, checkpoint: dict[str, Any]) -> None:
-        """Add a checkpoint (and the record of the step that led to it)."""
+        """Add the record of the step just run, and make `checkpoint` the one to resume from
+        (it replaces the one before: a run of thousands of steps keeps one checkpoint, not one
+        per step, each holding the whole plan and state)."""
         try:
             with self.db:
                 if record is not None:
                     doc = json.dumps(record.to_json())
                     self.db.execute("INSERT INTO step (doc) VALUES (?)", (doc,))
+                self.db.execute("DELETE FROM checkpoint")
                 self.db.execute("INSERT INTO checkpoint (doc) VALUES (?)",
                                 (json.dumps(checkpoint),))
         except sqlite3.Error as e:
