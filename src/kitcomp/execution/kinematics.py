@@ -223,7 +223,16 @@ class Kinematics:
         return carried
 
     def _tool_point(self) -> Vec | None:
-        return self.get(self.robot).bottom if self.robot is not None else None
+        """Where the robot grasps and releases: the bottom of its tool volume, or of the end
+        effector it wears when that hangs below it (NIST's effectors, whose frame is the tool
+        point at the cups' ends)."""
+        if self.robot is None:
+            return None
+        point = self.get(self.robot).bottom
+        tool = self._objects.get(self.tool) if self.tool is not None else None
+        if tool is not None and tool.lo[2] < point[2]:
+            return (tool.bottom[0], tool.bottom[1], tool.lo[2])
+        return point
 
     def _robot_to(self, point: Vec) -> None:
         """Move the robot (and what it carries) so its tool point (bottom centre) is there."""
@@ -276,18 +285,63 @@ class Kinematics:
             return [*out, Command("MoveTo", number, ToolPose((x, y, z + LOOK_HEIGHT)))]
         tools = [a for p, a in binding.items()
                  if domain.is_subtype(action.parameter_type(p), END_EFFECTOR)]
-        return out + self._tool(operation, target, tools[0] if tools else None, number)
+        return out + self._tool(operation, target, tools[0] if tools else None, number, step)
 
     def _pick(self, target: SceneObject, number: int) -> list[Command]:
         grasp = 1.0 if self.vacuum() else 0.0
-        commands = _down_and_up(target.top, number, [Command("SetEndEffector", number,
-                                                               setting=grasp)])
-        self._robot_to(add(target.top, (0.0, 0.0, APPROACH)))
-        self.held = target.name
         lifted = self._group(target.name)
-        self._rest(target.name, self.robot or target.ref, None)  # hangs from the robot now
-        self._move(lifted, sub(add(target.top, (0.0, 0.0, APPROACH)), target.top))
+        rise = self._clearance(target, lifted)
+        above = ToolPose((target.top[0], target.top[1], target.top[2] + APPROACH))
+        lift = ToolPose((target.top[0], target.top[1], target.top[2] + rise))
+        commands = [Command("MoveTo", number, above),
+                    Command("MoveTo", number, ToolPose(target.top), straight=True),
+                    Command("SetEndEffector", number, setting=grasp),
+                    Command("MoveTo", number, lift, straight=True)]
+        self._robot_to(lift.point)
+        self.held = target.name
+        self._move(lifted, (0.0, 0.0, rise))
+        # it hangs from the robot now, held by its tool: a file would say its location is in it
+        self._rest(target.name, self.robot or target.ref, None)
+        holder = self.tool if self.tool is not None else self.robot
+        if holder is not None:
+            self._update({target.name: replace(self._objects[target.name],
+                                               declared=(("In", holder),))})
         return commands
+
+    def _mount(self, tool: str, step: PlanStep) -> None:
+        """Put `tool` on the robot: into its tool volume, bottoms together, or hanging under it,
+        touching: the first way under which the step's spatial effects hold as the ontology
+        defines them (kitcomp's MountedOn takes both; NIST's robot-has-endEffector only a tool
+        that touches the robot from outside)."""
+        from kitcomp.perception.checks import action_literals, run_checks
+        from kitcomp.perception.evaluate import Evaluator
+
+        robot, worn = self.get(self.robot or tool), self.get(tool)
+        group = self._group(tool)
+        inside = sub(robot.bottom, worn.bottom)
+        under = sub((robot.bottom[0], robot.bottom[1], robot.lo[2]),
+                    (worn.top[0], worn.top[1], worn.hi[2]))
+        effects = [lit for lit in action_literals(self.knowledge, step, "post")
+                   if tool in lit.atom.args]
+        before = dict(self._objects)
+        for shift in (inside, under):
+            self._move(group, shift)
+            checks = run_checks(Evaluator(self.knowledge, self.scene), effects, False)
+            if all(c.ok for c in checks):
+                return
+            self._objects = dict(before)
+            self._built = None
+        self._move(group, inside)
+
+    def _clearance(self, target: SceneObject, lifted: set[str]) -> float:
+        """How far `target` goes up once grasped: APPROACH, or out of what it stands in (the
+        walls of a deep box) and APPROACH more."""
+        top = target.lo[2]
+        for o in self._objects.values():
+            if o.name not in lifted and o.lo[2] < target.hi[2] and o.hi[2] > target.lo[2] \
+                    and _overlap(target.lo, target.hi, o, 0.0):
+                top = max(top, o.hi[2])
+        return max(APPROACH, top - target.lo[2] + APPROACH)
 
     def _place(self, dest: SceneObject, number: int, drop: bool,
                step: PlanStep) -> list[Command]:
@@ -353,19 +407,18 @@ class Kinematics:
         return dest.top[0], dest.top[1]
 
     def _tool(self, operation: str, holder: SceneObject, tool: str | None,
-              number: int) -> list[Command]:
+              number: int, step: PlanStep) -> list[Command]:
         change = "CloseToolChanger" if operation == "attach" else "OpenToolChanger"
         commands = _down_and_up(holder.top, number, [Command(change, number)])
         if operation == "attach":
             self._robot_to(add(holder.top, (0.0, 0.0, APPROACH)))
-            self.tool = tool
-            point = self._tool_point()
-            if tool is not None and point is not None and self.robot is not None:
+            if tool is not None and self.robot is not None:
                 self._rest(tool, self.robot, None)
-                self._move(self._group(tool), sub(point, self.get(tool).bottom))
+                self._mount(tool, step)
+            self.tool = tool
         elif self.tool is not None:
             worn, self.tool = self.tool, None
             self._move(self._group(worn), sub(holder.bottom, self.get(worn).bottom))
-            self._rest(worn, holder.name, None)
+            self._rest(worn, holder.name, "In")  # left in the holder, as a file would say
             self._robot_to(add(holder.top, (0.0, 0.0, APPROACH)))
         return commands

@@ -69,6 +69,8 @@ class Unobservable(Literal):
 def check_literal(ev: Evaluator, lit: Literal, explain_it: bool) -> Check:
     """Evaluate one literal of a precondition, effect or query."""
     atom = lit.atom
+    if ev.knowledge.spatial.predicate(atom.predicate) is None:  # a flag, a SKU's gripper, ...
+        return Check(atom.predicate, atom.args, lit.positive, None, False, NOT_SPATIAL)
     require_objects(ev, atom)
     if isinstance(lit, Unobservable):
         return Check(atom.predicate, atom.args, lit.positive, None, False, BOOKKEEPING)
@@ -159,10 +161,10 @@ def action_literals(knowledge: Knowledge, step: PlanStep, phase: str) -> list[Li
 
 
 def check_types(ev: Evaluator, literals: list[Literal]) -> None:
-    """Every argument is a scene object of a class the predicate accepts."""
+    """Every argument of a spatial predicate is a scene object of a class the predicate accepts
+    (a predicate the scene cannot show may name a SKU, say, which is no object of a scene)."""
     k = ev.knowledge
     for lit in literals:
-        require_objects(ev, lit.atom)
         declared = k.domain.find_predicate(lit.atom.predicate)
         if declared is None:
             raise ModelError(f"unknown predicate {lit.atom.predicate!r}")
@@ -170,6 +172,9 @@ def check_types(ev: Evaluator, literals: list[Literal]) -> None:
         if len(params) != len(lit.atom.args):
             raise ModelError(f"{lit.atom.predicate} takes {len(params)} arguments, "
                              f"not {len(lit.atom.args)}")
+        if k.spatial.predicate(lit.atom.predicate) is None:
+            continue
+        require_objects(ev, lit.atom)
         for arg, wanted in zip(lit.atom.args, params, strict=True):
             cls = ev.scene.get(arg).cls
             if not k.tree.is_a(cls, wanted):
