@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 from html.parser import HTMLParser
+from itertools import pairwise
 from pathlib import Path
 
 from click.testing import CliRunner
@@ -15,6 +16,7 @@ from kitcomp.loaders.plan import parse_step
 from kitcomp.loaders.scene import read_scene
 from kitcomp.perception.checks import action_literals, run_checks
 from kitcomp.perception.evaluate import Evaluator
+from kitcomp.perception.labels import Columns, Outline, crosses, place, spread
 from kitcomp.perception.plot import VIEWS, _patch, caption, scene_png
 
 from .conftest import EXAMPLE, needs_java
@@ -64,6 +66,36 @@ def test_the_picture_has_a_top_and_a_side_view(runner: CliRunner, tmp_path: Path
     assert width > 1.8 * height  # two views side by side
     scene, checks = _failed_checks()
     assert scene_png(scene, checks)[:8] == data[:8]
+
+
+def test_labels_spread_as_little_as_they_must() -> None:
+    assert spread([5.0, 50.0], 10, 0, 100) == [5.0, 50.0]  # room: where wanted
+    assert spread([20.0, 20.0, 20.0], 10, 0, 100) == [10.0, 20.0, 30.0]  # centred on them
+    assert spread([0.0, 0.0, 1.0], 10, 5, 100) == [5.0, 15.0, 25.0]  # kept within bounds
+    assert spread([99.0, 99.0], 10, 0, 100) == [90.0, 100.0]
+
+
+def test_objects_one_behind_another_get_leaders_of_their_own() -> None:
+    same = [Outline(f"part_{k}", 100, 100, 104, 104) for k in range(6)]  # one square, six names
+    tray = Outline("tray", 80, 80, 160, 130)
+    columns = Columns(left=50, right=250, bottom=10, top=190, line=14)
+    labels = place([tray, *same], columns)
+    assert sorted(label.name for label in labels) == sorted(["tray", *(o.name for o in same)])
+    anchors = {label.anchor for label in labels}
+    assert len(anchors) == len(labels)  # no two leaders end at one point
+    assert not any(same[0].covers(label.anchor) for label in labels if label.name == "tray")
+    for i, a in enumerate(labels):
+        assert all(not crosses(a.anchor, a.port, b.anchor, b.port) for b in labels[i + 1:])
+        assert a.port[0] in (columns.left, columns.right)
+    heights = sorted(label.port[1] for label in labels if label.port[0] == columns.left)
+    assert all(b - a >= columns.line - 1e-9 for a, b in pairwise(heights))
+
+
+def test_labels_beyond_the_columns_room_are_left_out() -> None:
+    many = [Outline(f"o{k}", 60 + k, 60, 61 + k, 61) for k in range(50)]
+    columns = Columns(left=50, right=250, bottom=10, top=80, line=14)
+    assert columns.room == 6
+    assert [label.name for label in place(many, columns)] == [f"o{k}" for k in range(12)]
 
 
 class _Page(HTMLParser):
