@@ -4,20 +4,27 @@ and the monitor's self-contained report page."""
 from __future__ import annotations
 
 import json
+import re
+from collections import Counter
 from html.parser import HTMLParser
 from itertools import pairwise
 from pathlib import Path
+from typing import Any
 
+import pytest
+from benchmarks.scenes import kitting_scene
 from click.testing import CliRunner
 
 from kitcomp.cli import main
 from kitcomp.loaders import load_knowledge
 from kitcomp.loaders.plan import parse_step
-from kitcomp.loaders.scene import read_scene
-from kitcomp.perception.checks import action_literals, run_checks
+from kitcomp.loaders.scene import read_scene, scene_from_doc
+from kitcomp.model import Atom, Literal
+from kitcomp.model.scene import Scene
+from kitcomp.perception.checks import action_literals, fact_checks, run_checks, spatial_facts
 from kitcomp.perception.evaluate import Evaluator
 from kitcomp.perception.labels import Columns, Outline, crosses, place, spread
-from kitcomp.perception.plot import VIEWS, _patch, caption, scene_png
+from kitcomp.perception.plot import FAILED, VIEWS, _patch, caption, scene_figure, scene_png
 
 from .conftest import EXAMPLE, needs_java
 
@@ -66,6 +73,134 @@ def test_the_picture_has_a_top_and_a_side_view(runner: CliRunner, tmp_path: Path
     assert width > 1.8 * height  # two views side by side
     scene, checks = _failed_checks()
     assert scene_png(scene, checks)[:8] == data[:8]
+
+
+def _listing(scene: Scene) -> list:
+    """The checks of the listing mode (no --action, no --predicate): every spatial fact."""
+    ev = Evaluator(load_knowledge(), scene)
+    return fact_checks(ev, spatial_facts(ev)[0], False)
+
+
+def _segment_meets_box(a: Any, b: Any, box: Any) -> bool:
+    from matplotlib.path import Path as MplPath
+
+    return bool(MplPath([a, b]).intersects_bbox(box, filled=True))
+
+
+def _read_labels(fig: Any) -> list[dict[str, Any]]:
+    """Draw the figure, then read back, per view, the objects it shows (a patch visible inside
+    its clip box), each label's rendered box and its leader's two ends, in display pixels; and
+    check what must hold of them all: no two labels overlap, each is inside its view, each
+    object has at most one label, each label its own leader, which ends on its own object and
+    crosses no other leader and no other label."""
+    from matplotlib.text import Text
+    from matplotlib.transforms import Bbox
+
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    views, boxes = [], []
+    for ax in fig.axes:
+        shown = {}
+        for patch in ax.patches:
+            gid = patch.get_gid() or ""
+            seen = Bbox.intersection(patch.get_window_extent(renderer), patch.get_clip_box())
+            if gid.startswith("object:") and seen is not None and seen.width > 0 < seen.height:
+                shown[gid.removeprefix("object:")] = seen
+        labels = [t for t in ax.texts if (t.get_gid() or "").startswith("label:")]
+        names = [t.get_gid().removeprefix("label:") for t in labels]
+        assert names == [t.get_text() for t in labels]
+        assert max(Counter(names).values(), default=1) == 1  # one label per object
+        assert set(names) <= set(shown)
+        leaders = []
+        for name, t in zip(names, labels, strict=True):
+            box = Text.get_window_extent(t, renderer)  # the text's own (an Annotation's
+            # get_window_extent is the union of its text and its leader)
+            assert t.get_fontsize() >= 8 and box.width > 0
+            assert (ax.bbox.x0 <= box.x0 and box.x1 <= ax.bbox.x1  # inside its view: not clipped
+                    and ax.bbox.y0 <= box.y0 and box.y1 <= ax.bbox.y1)
+            arrow = t.arrow_patch
+            assert arrow is not None  # a leader of its own
+            ends = arrow.get_transform().transform_path(arrow.get_path()).vertices
+            start, end = tuple(ends[0]), tuple(ends[-1])
+            assert box.padded(3).contains(*start)  # it leaves its label ...
+            assert shown[name].padded(0.5).contains(*end)  # ... and ends on its object
+            leaders.append((start, end, box))
+            boxes.append(box)
+        for i, (a, b, _) in enumerate(leaders):
+            for c, d, _ in leaders[i + 1:]:
+                assert not crosses(a, b, c, d)
+                assert abs(b[0] - d[0]) + abs(b[1] - d[1]) > 0.5  # no two share an end
+            others = leaders[:i] + leaders[i + 1:]
+            assert not any(_segment_meets_box(a, b, box) for *_, box in others)  # over no label
+        views.append({"shown": set(shown), "labelled": names})
+    for i, a in enumerate(boxes):
+        assert not any(a.overlaps(b) for b in boxes[i + 1:])
+    return views
+
+
+def _caption(fig: Any) -> str:
+    """The lines under the views, top to bottom."""
+    lines = sorted((t for t in fig.texts if t.get_position()[1] < 0.06),
+                   key=lambda t: -t.get_position()[1])
+    return "\n".join(t.get_text() for t in lines)
+
+
+def test_listing_labels_every_object_once_apart_with_its_own_leader() -> None:
+    import matplotlib.pyplot as plt
+
+    scene = read_scene(SCENES / "00-initial.json", load_knowledge().class_names())
+    fig = scene_figure(scene, _listing(scene))
+    try:
+        views = _read_labels(fig)
+        for view in views:  # the whole cell in each view, every object named
+            assert view["shown"] == set(scene.names)
+            assert sorted(view["labelled"]) == sorted(scene.names)
+        assert "not labelled" not in _caption(fig)
+    finally:
+        plt.close(fig)
+
+
+@pytest.fixture(scope="module")
+def big_scene() -> Scene:
+    return scene_from_doc(kitting_scene(1000), "generated", None,
+                          load_knowledge().class_names())
+
+
+def test_a_thousand_objects_get_as_many_labels_as_fit_and_the_caption_counts_the_rest(
+        big_scene: Scene) -> None:
+    import matplotlib.pyplot as plt
+
+    fig = scene_figure(big_scene, _listing(big_scene))
+    try:
+        views = _read_labels(fig)
+        counts = [(len(v["shown"]), len(v["labelled"])) for v in views]
+        assert all(40 <= labelled < shown for shown, labelled in counts), counts
+        assert _caption(fig).endswith(
+            "not labelled for want of room: "
+            f"{counts[0][0] - counts[0][1]:,} of {counts[0][0]:,} objects in the top view, "
+            f"{counts[1][0] - counts[1][1]:,} of {counts[1][0]:,} objects in the side view")
+    finally:
+        plt.close(fig)
+
+
+def test_among_a_thousand_objects_the_checked_ones_are_labelled(big_scene: Scene) -> None:
+    import matplotlib.pyplot as plt
+
+    literals = [Literal(Atom("part-location-kit", ("part_20_5", "kit_1")))]
+    checks = run_checks(Evaluator(load_knowledge(), big_scene), literals, True)
+    assert not checks[0].ok
+    fig = scene_figure(big_scene, checks)
+    try:
+        views = _read_labels(fig)
+        assert all(len(v["labelled"]) < len(v["shown"]) for v in views)  # a crowd
+        for ax, view in zip(fig.axes, views, strict=True):
+            assert {"part_20_5", "kit_1"} <= set(view["labelled"])
+            red = {t.get_text() for t in ax.texts if t.get_color() == FAILED}
+            assert {"part_20_5", "kit_1"} <= red
+        assert re.search(r"not labelled for want of room: [\d,]+ of [\d,]+ objects in the top",
+                         _caption(fig))
+    finally:
+        plt.close(fig)
 
 
 def test_labels_spread_as_little_as_they_must() -> None:
