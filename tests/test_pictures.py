@@ -108,7 +108,9 @@ def _read_labels(fig: Any) -> list[dict[str, Any]]:
                 shown[gid.removeprefix("object:")] = seen
         labels = [t for t in ax.texts if (t.get_gid() or "").startswith("label:")]
         names = [t.get_gid().removeprefix("label:") for t in labels]
-        assert names == [t.get_text() for t in labels]
+        for name, t in zip(names, labels, strict=True):  # the name, or its two ends
+            head, _, tail = t.get_text().partition("…")
+            assert t.get_text() == name or (name.startswith(head) and name.endswith(tail))
         assert max(Counter(names).values(), default=1) == 1  # one label per object
         assert set(names) <= set(shown)
         leaders = []
@@ -156,6 +158,26 @@ def test_listing_labels_every_object_once_apart_with_its_own_leader() -> None:
             assert view["shown"] == set(scene.names)
             assert sorted(view["labelled"]) == sorted(scene.names)
         assert "not labelled" not in _caption(fig)
+    finally:
+        plt.close(fig)
+
+
+def test_a_name_too_long_for_its_column_is_shortened_in_the_middle() -> None:
+    import matplotlib.pyplot as plt
+
+    doc = json.loads((SCENES / "00-initial.json").read_text())
+    long = "part_a_1_" + "_".join(["of_a_supplier_who_names_parts_at_length"] * 2)
+    for o in doc["objects"]:
+        o["name"] = long if o["name"] == "part_a_1" else o["name"]
+    scene = scene_from_doc(doc, "long", None, load_knowledge().class_names())
+    fig = scene_figure(scene, _listing(scene))
+    try:
+        views = _read_labels(fig)  # inside its view, over no other label
+        assert all(long in v["labelled"] for v in views)
+        texts = {t.get_text() for ax in fig.axes for t in ax.texts
+                 if t.get_gid() == f"label:{long}"}
+        assert texts and all(t.startswith("part_a_1_of") and "…" in t and t.endswith("length")
+                             for t in texts)
     finally:
         plt.close(fig)
 

@@ -205,6 +205,16 @@ class _Measure:
         """The width of a label column holding these names."""
         return self.base + max((self.width(n) for n in names), default=0.0)
 
+    def fitted(self, name: str, room: float) -> str:
+        """The name, or where it is wider than `room` (a column kept to 30 % of the view),
+        its two ends around an ellipsis."""
+        keep = len(name)
+        text = name
+        while keep > 2 and self.width(text) > room:
+            keep -= 1
+            text = f"{name[:(keep + 1) // 2]}…{name[len(name) - keep // 2:]}"
+        return text
+
     def width(self, name: str) -> float:
         if name not in self.widths:
             w, _, _ = self.renderer.get_text_width_height_descent(name, self.font, ismath=False)
@@ -258,7 +268,8 @@ def _label_view(ax: Any, measure: _Measure, scene: Scene, colour: dict[str, str]
                       sheet.height - measure.line / 2 - 1, measure.line)
     labels = place([out for _, out in shown], columns)
     for label in labels:
-        _draw_label(ax, sheet, label, colour[label.name])
+        text = measure.fitted(label.name, sheet.column - measure.base)
+        _draw_label(ax, sheet, label, text, colour[label.name])
     return len(shown), len(labels)
 
 
@@ -286,9 +297,9 @@ def _columns_drawn(ax: Any, sheet: _Sheet, drawing: tuple[float, float, float, f
     ax.set_xticks([t for t in ax.get_xticks() if x0 <= t <= x1])
 
 
-def _draw_label(ax: Any, sheet: _Sheet, label: Label, colour: str) -> None:
+def _draw_label(ax: Any, sheet: _Sheet, label: Label, text: str, colour: str) -> None:
     ink = LABEL_GREY if colour == OTHER else colour
-    ax.annotate(label.name, sheet.world(label.anchor), xytext=sheet.world(label.port),
+    ax.annotate(text, sheet.world(label.anchor), xytext=sheet.world(label.port),
                 ha="right" if label.left else "left", va="center", fontsize=LABEL_POINTS,
                 color=ink, gid=f"label:{label.name}", parse_math=False,
                 bbox={"boxstyle": f"square,pad={LABEL_PAD}", "facecolor": "white",
