@@ -144,17 +144,79 @@ TAMPERED: dict[str, tuple[Callable[[Path], None], str]] = {
     "not JSON": (lambda p: _in_db(p, lambda db: _last_checkpoint(db, lambda d: "{not json")),
                  "is not one the monitor wrote"),
     "plan null": (lambda p: _in_db(p, lambda db: _last_checkpoint(db, _set("plan", None))),
-                  "plan is not a list of steps"),
+                  "plan must be a list"),
     "unknown step": (lambda p: _in_db(p, lambda db: _last_checkpoint(
         db, lambda d: {**d, "plan": [["fly", "robot_1"]], "index": 0})), "no action 'fly'"),
     "record": (lambda p: _in_db(p, lambda db: db.execute(
         "UPDATE step SET doc = '[1, 2]' WHERE seq = 2")), "step record 2"),
-    "pages": (_pages, "malformed"),
+    "pages": (_pages, "damaged"),
     "empty": (lambda p: p.write_bytes(b""), "no run to resume"),
     "not SQLite": (lambda p: p.write_text("hello\n"), "not a world model database"),
     "other schema": (lambda p: (p.unlink(), _in_db(p, lambda db: db.execute(
         "CREATE TABLE x (a)"))), "no checkpoint and step tables"),
+    "extra table": (lambda p: _in_db(p, lambda db: db.execute("CREATE TABLE x (a)")),
+                    "a table 'x', which the monitor does not make"),
+    # a trigger that would wipe the step records on the next checkpoint: it must never fire
+    "trigger": (lambda p: _in_db(p, lambda db: db.execute(
+        "CREATE TRIGGER wipe AFTER INSERT ON checkpoint BEGIN DELETE FROM step; END")),
+        "a trigger 'wipe'"),
+    "view": (lambda p: _in_db(p, lambda db: db.execute("CREATE VIEW v AS SELECT 1")),
+             "a view 'v'"),
+    "index": (lambda p: _in_db(p, lambda db: db.execute("CREATE INDEX i ON step (doc)")),
+              "an index 'i'"),
+    "other columns": (lambda p: _in_db(p, lambda db: db.executescript(
+        "ALTER TABLE step ADD COLUMN extra TEXT")), "its table step is not the monitor's"),
+    "freelist": (lambda p: _header(p, 36, 5), "SQLite's integrity check: Main freelist"),
+    "NaN": (lambda p: _in_db(p, lambda db: _last_checkpoint(db, _value("NaN"))),
+            "NaN is not a number the monitor writes"),
+    "Infinity": (lambda p: _in_db(p, lambda db: _last_checkpoint(db, _value("-Infinity"))),
+                 "-Infinity is not a number the monitor writes"),
+    "1e400": (lambda p: _in_db(p, lambda db: _last_checkpoint(db, _value("1e400"))),
+              "1e400 is not a finite number"),
+    "huge integer": (lambda p: _in_db(p, lambda db: _last_checkpoint(db, _value("9" * 400))),
+                     "is not a finite number"),
+    "status bogus": (lambda p: _in_db(p, lambda db: _last_checkpoint(db, _set("status",
+                                                                            "bogus"))),
+                     "status must be one of"),
+    "index true": (lambda p: _in_db(p, lambda db: _last_checkpoint(db, _set("index", True))),
+                   "index must be a whole number"),
+    "scene 999": (lambda p: _in_db(p, lambda db: _last_checkpoint(db, _set("scene", 999))),
+                  "snapshot number 999 is not a snapshot of the 4 steps run"),
+    "message": (lambda p: _in_db(p, lambda db: _last_checkpoint(db, _set("message", 5))),
+                "message must be text"),
+    "extra key": (lambda p: _in_db(p, lambda db: _last_checkpoint(db, _set("owner", "x"))),
+                  "must not contain {'owner'} properties"),
+    "blob": (lambda p: _in_db(p, lambda db: db.execute(
+        "UPDATE checkpoint SET doc = X'7B7D' WHERE seq = (SELECT MAX(seq) FROM checkpoint)")),
+        "its document is bytes, not JSON text"),
+    "record decision": (lambda p: _in_db(p, lambda db: _record(db, 2, "decision", "bogus")),
+                        "step record 2"),
+    "record number": (lambda p: _in_db(p, lambda db: _record(db, 3, "number", 1)),
+                      "step 1 comes after step 2"),
+    "record mode": (lambda p: _in_db(p, lambda db: _record(db, 1, "failure_modes", [{}])),
+                    "failure_modes[0] must contain"),
 }
+
+
+def _value(text: str) -> Callable[[dict], str]:
+    """The checkpoint with its first numeric value written as `text` (JSON cannot say NaN)."""
+    def change(doc: dict) -> str:
+        doc["state"]["values"][0][-1] = 123456789
+        return json.dumps(doc).replace("123456789", text, 1)
+    return change
+
+
+def _record(db: sqlite3.Connection, seq: int, key: str, value: object) -> None:
+    (doc,) = db.execute("SELECT doc FROM step WHERE seq = ?", (seq,)).fetchone()
+    db.execute("UPDATE step SET doc = ? WHERE seq = ?",
+               (json.dumps({**json.loads(doc), key: value}), seq))
+
+
+def _header(path: Path, offset: int, value: int) -> None:
+    """A 4-byte field of the SQLite header set to `value` (36: the freelist's page count)."""
+    data = bytearray(path.read_bytes())
+    data[offset:offset + 4] = value.to_bytes(4, "big")
+    path.write_bytes(bytes(data))
 
 
 def _in_db(path: Path, change: Callable[[sqlite3.Connection], object]) -> None:
