@@ -12,7 +12,7 @@ from __future__ import annotations
 import os
 import shutil
 import tempfile
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 from typing import TextIO
 
@@ -44,6 +44,33 @@ def ensure_folder(folder: Path) -> Path:
     except OSError as e:
         raise EmitError(f"cannot create the output folder: {e.strerror}", str(folder)) from None
     return folder
+
+
+def refuse_overwriting(outputs: Iterable[Path], inputs: Iterable[Path]) -> None:
+    """EmitError naming both when one of `outputs` would be written over one of `inputs`: the
+    same path once resolved (links and `..` followed), or the same file (`os.path.samefile`,
+    where both exist: another name or a hard link for it)."""
+    sources = [(p, _resolved(p)) for p in inputs]
+    for out in outputs:
+        target = _resolved(out)
+        for source, resolved in sources:
+            if target == resolved or _same_file(out, source):
+                raise EmitError(f"would be written over the input {source} (the same file); "
+                                "give another output path", str(out))
+
+
+def _resolved(path: Path) -> Path:
+    try:
+        return path.resolve()
+    except (OSError, RuntimeError):  # a loop of links: compare as given
+        return path.absolute()
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    try:
+        return os.path.samefile(a, b)
+    except (OSError, ValueError):  # one of them does not exist (yet)
+        return False
 
 
 def write_texts(out_dir: Path, texts: Mapping[str, Content],

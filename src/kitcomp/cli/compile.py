@@ -22,6 +22,7 @@ from kitcomp.cli.common import (
     split_paths,
 )
 from kitcomp.cli.feedback import done
+from kitcomp.cli.outputs import in_folder, refuse_overwrite
 from kitcomp.errors import KitcompError, warn
 
 
@@ -62,6 +63,7 @@ def compile_command(paths: tuple[Path, ...], init: Path | None, goal: Path | Non
     if keep_unseen and scene is None:
         raise KitcompError("--keep-unseen goes with --init-from-scene: it keeps the init file's "
                            "facts about objects the snapshot does not show")
+    refuse_overwrite(in_folder(out, "domain.pddl", "problem.pddl"), paths, init, goal, scene)
     started = time.perf_counter()
     cell, ontologies = split_paths(paths)
     model, knowledge, origins = load_cell(cell, ontologies, init, goal, trust)

@@ -22,6 +22,7 @@ from kitcomp.cli.common import (
     split_paths,
 )
 from kitcomp.cli.feedback import done, progress_shown
+from kitcomp.cli.outputs import in_folder, refuse_overwrite
 from kitcomp.cli.render import report_table
 from kitcomp.cli.report_page import report_html
 from kitcomp.errors import KitcompError, LoadError
@@ -63,6 +64,9 @@ def simulate_command(paths: tuple[Path, ...], scene: Path, plan_file: Path | Non
 
     if plan_file is not None and timeout is not None:
         raise KitcompError("--timeout is for the planner; with --plan nothing is planned")
+    earlier = [p for p in out.iterdir() if _is_snapshot(p.name)] if out.is_dir() else []
+    refuse_overwrite([*in_folder(out, "plan.txt", "000-initial.json"), *earlier], paths, scene,
+                     plan_file)
     cell, ontologies = split_paths(paths)
     model, knowledge = load_cell_and_knowledge(cell, ontologies, None, None)
     steps = load_plan(plan_file, model, planner_for("enhsp", None, timeout))
@@ -104,6 +108,9 @@ def _parse_fail(fail: str | None) -> tuple[int, str]:
         raise KitcompError(f"--fail {fail!r}: expected STEP:drop, e.g. 9:drop")
     return int(number), kind
 
+
+#: What a monitored run writes into OUT (the world model is its own input with --resume).
+MONITOR_FILES = ("report.json", "report.txt", "report.html")
 
 #: goal reached 0; planner time-out 4 or error 5 when re-planning stopped the run; else 1.
 MONITOR_EXIT = {"goal-reached": 0, "timeout": 4, "error": 5}
@@ -150,12 +157,13 @@ def monitor_command(paths: tuple[Path, ...], scenes_dir: Path, plan_file: Path |
     from kitcomp.loaders import load_cell_and_knowledge
     from kitcomp.loaders.scene import read_scene
 
-    cell, ontologies = split_paths(paths)
-    model, knowledge = load_cell_and_knowledge(cell, ontologies, None, None)
     if not scenes_dir.is_dir():
         raise LoadError("not a folder of snapshots", str(scenes_dir))
     files = sorted(p for p in scenes_dir.iterdir()
                    if p.suffix == ".json" and p.name != "plan.json")
+    refuse_overwrite(in_folder(out, *MONITOR_FILES), paths, plan_file, files)
+    cell, ontologies = split_paths(paths)
+    model, knowledge = load_cell_and_knowledge(cell, ontologies, None, None)
     if not files:
         raise LoadError("no snapshot (*.json) in this folder", str(scenes_dir))
     classes, outside = knowledge.class_names(), mesh_outside()
@@ -233,6 +241,7 @@ def commands_command(plan_file: Path, scene: Path, out: Path | None, schema: Pat
     from kitcomp.loaders import load_knowledge
     from kitcomp.planning.plans import read_plan, scene_objects
 
+    refuse_overwrite([out] if out is not None else [], plan_file, scene, schema, ontologies)
     knowledge = load_knowledge(ontologies)
     snapshot = read_scene_file(scene, knowledge.class_names())
     steps = read_plan(plan_file, knowledge.domain,

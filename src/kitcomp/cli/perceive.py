@@ -18,6 +18,7 @@ from kitcomp.cli.common import (
     reported,
 )
 from kitcomp.cli.feedback import progress_shown
+from kitcomp.cli.outputs import refuse_overwrite
 from kitcomp.cli.render import check_lines, diagnosis_lines, literal_text, relation_line
 
 
@@ -62,6 +63,7 @@ def check_predicates_command(scene: Path, action: str | None, phase: str,
     from kitcomp.loaders import load_knowledge
     from kitcomp.perception.evaluate import Evaluator
 
+    refuse_overwrite([plot] if plot is not None else [], scene, ontologies)
     with progress_shown() as progress:
         progress("reading the ontologies and the scene", None, None)
         knowledge = load_knowledge(ontologies)

@@ -24,6 +24,7 @@ from kitcomp.cli.common import (
     split_paths,
 )
 from kitcomp.cli.feedback import progress_shown, say
+from kitcomp.cli.outputs import in_folder, refuse_overwrite
 from kitcomp.cli.render import why_json, why_lines
 from kitcomp.errors import KitcompError
 
@@ -94,6 +95,8 @@ def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
 
     if (domain_file is None) != (problem_file is None):
         raise KitcompError("--domain and --problem go together")
+    written = PLAN_FILES if domain_file is None else PLAN_FILES[:2]
+    refuse_overwrite(in_folder(out, *written), paths, init, goal, domain_file, problem_file)
     if domain_file is not None and problem_file is not None:
         if paths or init or goal:
             raise KitcompError("give either ontology files / a cell, or --domain and --problem")
@@ -138,6 +141,10 @@ def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
     say(_plan_summary(result))
     sys.exit(PLAN_EXIT[result.status])
 
+
+#: What -o OUT may hold: the plan, then (for a cell) its PDDL and the lifted PDDL planned on.
+PLAN_FILES = ("plan.txt", "plan.json", "domain.pddl", "problem.pddl", "lifted-domain.pddl",
+              "lifted-problem.pddl")
 
 #: Options that shape compiling or planning a cell: --domain and --problem have no use for them.
 CELL_ONLY = ("formulation", "strategy", "explain_init", "trust")

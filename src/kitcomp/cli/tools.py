@@ -9,6 +9,7 @@ import click
 
 from kitcomp.cli.common import EXIT_FAILED_CHECK, JSON_OPTION, echo_json, reported
 from kitcomp.cli.feedback import done, say
+from kitcomp.cli.outputs import refuse_overwrite
 from kitcomp.errors import LoadError
 from kitcomp.tools.formats import FORMATS, LABEL, SUFFIX
 
@@ -103,6 +104,7 @@ def convert_command(source: Path, out: Path, to: str | None,
     fmt = target_format(source, out, to)
     if out.is_dir():
         out = out / (source.stem + SUFFIX[fmt])
+    refuse_overwrite([out], source, ontologies)
     text, warnings = convert(source, fmt, ontologies)
     for warning in warnings:
         say(f"kitcomp: warning: {warning}")
