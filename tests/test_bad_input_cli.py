@@ -219,3 +219,39 @@ def test_a_cell_too_large_to_read_back_is_not_generated(sizes: list[str], tmp_pa
     assert result.exit_code == 2, result.stderr
     assert "more than the 100,000 a generated cell may have" in result.stderr
     nothing_in(out)
+
+
+@pytest.mark.parametrize(("argv", "option"), [
+    (["compile", EXAMPLE, "-o", ""], "'-o' / '--out'"),
+    (["plan", EXAMPLE, "-o", " "], "'-o' / '--out'"),
+    (["check-predicates", SCENE, "--plot", ""], "'--plot'"),
+    (["convert", EXAMPLE / "init.owl", "-o", ""], "'-o' / '--out'"),
+])
+def test_an_empty_output_path_is_refused(argv: list[object], option: str,
+                                         tmp_path: Path) -> None:
+    """`-o ""` is no path at all; it used to write into the current folder."""
+    result = subprocess.run([sys.executable, "-m", "kitcomp.cli", *map(str, argv)],
+                            capture_output=True, text=True, cwd=tmp_path)
+    assert result.returncode == 2, result.stderr
+    (line,) = result.stderr.splitlines()
+    assert f"invalid value for {option}: an empty path names no file or folder" in line
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_scene_error_under_json_names_the_file(tmp_path: Path) -> None:
+    scene = tmp_path / "scene.json"
+    scene.write_text('{"objects": [1]}', encoding="utf-8")
+    for command in ("check-predicates", "relations"):
+        result = invoke([command, scene, "--json"])
+        assert result.exit_code == 2
+        error = json.loads(result.stdout)["error"]
+        assert (error["file"], error["where"]) == (str(scene), "$.objects[0]"), error
+
+
+def test_convert_says_what_nists_soap_xml_is() -> None:
+    soap = Path(__file__).parent / "data" / "nist" / "soapInstances.xml"
+    for out in ("x.owl", "x.json"):
+        line = refused(invoke(["convert", soap, "-o", out]), soap, None,
+                       ("NIST's SOAP XML", "a domain, not an instance file",
+                        "compile and plan read this file as it is"))
+        assert "already" not in line

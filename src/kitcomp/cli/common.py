@@ -185,10 +185,10 @@ def _file_and_place(where: str | None) -> tuple[str | None, str | None]:
     head, sep, tail = where.rpartition(":")
     if sep and tail.strip().isdigit() and Path(head).exists():
         return head, f"line {tail.strip()}"
-    for marker in (" line ", ", line ", " at "):
+    for marker in (" $", " line ", ", line ", " at "):  # " $": a JSON path in a scene
         head, sep, tail = where.partition(marker)
         if sep and Path(head).exists():
-            return head, f"{marker.strip(' ,')} {tail}".strip()
+            return head, f"{marker.strip(' ,')}{'' if marker == ' $' else ' '}{tail}".strip()
     if where.startswith(("http://", "https://", "urn:")) or " " in where:
         return None, where
     return where, None  # a file that is not there (or not yet)

@@ -22,7 +22,7 @@ from kitcomp.cli.common import (
     split_paths,
 )
 from kitcomp.cli.feedback import done
-from kitcomp.cli.outputs import in_folder, refuse_overwrite
+from kitcomp.cli.outputs import OUTPUT, in_folder, refuse_overwrite
 from kitcomp.errors import KitcompError, warn
 
 
@@ -35,7 +35,7 @@ from kitcomp.errors import KitcompError, warn
 @click.option("--keep-unseen", is_flag=True,
               help="With --init-from-scene: keep the init file's spatial facts about objects "
                    "the snapshot does not show (default: drop them, and say which).")
-@click.option("-o", "--out", "out", type=click.Path(path_type=Path), required=True,
+@click.option("-o", "--out", "out", type=OUTPUT, required=True,
               help="Folder for domain.pddl and problem.pddl.")
 @EXPLAIN_INIT_OPTION
 @TRUST_OPTION

@@ -22,7 +22,7 @@ from kitcomp.cli.common import (
     split_paths,
 )
 from kitcomp.cli.feedback import done, progress_shown
-from kitcomp.cli.outputs import in_folder, refuse_overwrite
+from kitcomp.cli.outputs import OUTPUT, in_folder, refuse_overwrite
 from kitcomp.cli.render import report_table
 from kitcomp.cli.report_page import report_html
 from kitcomp.errors import KitcompError, LoadError
@@ -43,7 +43,7 @@ if TYPE_CHECKING:
 @click.option("--steps", "limit", type=click.IntRange(0), help="Stop after this many steps.")
 @click.option("--timeout", type=Seconds(), default=None,
               help="Seconds the planner may run (without --plan).")
-@click.option("-o", "--out", "out", type=click.Path(path_type=Path), required=True,
+@click.option("-o", "--out", "out", type=OUTPUT, required=True,
               help="Folder for the snapshots (and plan.txt).")
 @JSON_OPTION
 @MESH_OPTION
@@ -130,7 +130,7 @@ MONITOR_EXIT = {"goal-reached": 0, "timeout": 4, "error": 5}
               help="Start a new run even with --resume, replacing the one kept in OUT.")
 @click.option("--timeout", type=Seconds(), default=60.0,
               show_default=True, help="Seconds each (re-)planning may take.")
-@click.option("-o", "--out", "out", type=click.Path(path_type=Path), required=True,
+@click.option("-o", "--out", "out", type=OUTPUT, required=True,
               help="Folder for report.json, report.txt, report.html and the world model "
                    "world.sqlite.")
 @JSON_OPTION
@@ -219,7 +219,7 @@ def _step_picture(record: StepRecord, knowledge: Knowledge, classes: set[str]
 @click.argument("plan_file", metavar="PLAN", type=click.Path(path_type=Path))
 @click.option("--scene", type=click.Path(path_type=Path), required=True,
               help="Scene snapshot with the poses of the cell's objects.")
-@click.option("-o", "--out", "out", type=click.Path(path_type=Path),
+@click.option("-o", "--out", "out", type=OUTPUT,
               help="Write the CRCL program (XML) here.")
 @click.option("--schema", type=click.Path(path_type=Path),
               help="Validate the program against this CRCL schema (CRCLProgramInstance.xsd).")

@@ -5,6 +5,9 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from pathlib import Path
+from typing import Any
+
+import click
 
 Inputs = Path | Iterable[Path] | None
 
@@ -35,3 +38,20 @@ def _cell_files(cell: Path) -> list[Path]:
         return list(find_cell_files(cell))
     except LoadError:
         return []
+
+
+class OutputPath(click.Path):
+    """A path to write: an empty one (`-o ""`, which would mean the current folder) is refused."""
+
+    def __init__(self) -> None:
+        super().__init__(path_type=Path)
+
+    def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None
+                ) -> Any:
+        if isinstance(value, str) and not value.strip():
+            self.fail("an empty path names no file or folder; give one", param, ctx)
+        return super().convert(value, param, ctx)
+
+
+#: The type of every -o/--out and --plot option.
+OUTPUT = OutputPath()

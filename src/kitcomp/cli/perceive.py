@@ -18,7 +18,7 @@ from kitcomp.cli.common import (
     reported,
 )
 from kitcomp.cli.feedback import progress_shown
-from kitcomp.cli.outputs import refuse_overwrite
+from kitcomp.cli.outputs import OUTPUT, refuse_overwrite
 from kitcomp.cli.render import check_lines, diagnosis_lines, literal_text, relation_line
 
 
@@ -33,7 +33,7 @@ from kitcomp.cli.render import check_lines, diagnosis_lines, literal_text, relat
 @JSON_OPTION
 @click.option("--ontology", "ontologies", multiple=True, type=click.Path(path_type=Path),
               help="Ontology file (repeatable; default: the shipped Kitting, SOAP and FMEA).")
-@click.option("--plot", "plot", type=click.Path(path_type=Path),
+@click.option("--plot", "plot", type=OUTPUT,
               help="Also draw the scene to this PNG, coloured by the checks.")
 @TRUST_OPTION
 @MESH_OPTION

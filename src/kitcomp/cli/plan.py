@@ -24,7 +24,7 @@ from kitcomp.cli.common import (
     split_paths,
 )
 from kitcomp.cli.feedback import progress_shown, say
-from kitcomp.cli.outputs import in_folder, refuse_overwrite
+from kitcomp.cli.outputs import OUTPUT, in_folder, refuse_overwrite
 from kitcomp.cli.render import why_json, why_lines
 from kitcomp.errors import KitcompError
 
@@ -64,7 +64,7 @@ if TYPE_CHECKING:
                    "both (they must agree).")
 @click.option("--timeout", type=Seconds(), default=None,
               help="Seconds the planner may run.")
-@click.option("-o", "--out", "out", type=click.Path(path_type=Path),
+@click.option("-o", "--out", "out", type=OUTPUT,
               help="When solved, also write plan.txt, plan.json, domain.pddl and problem.pddl "
                    "here (and the lifted-domain.pddl and lifted-problem.pddl planned on); "
                    "otherwise an earlier plan there is left alone.")

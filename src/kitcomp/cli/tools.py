@@ -9,7 +9,7 @@ import click
 
 from kitcomp.cli.common import EXIT_FAILED_CHECK, JSON_OPTION, echo_json, reported
 from kitcomp.cli.feedback import done, say
-from kitcomp.cli.outputs import refuse_overwrite
+from kitcomp.cli.outputs import OUTPUT, refuse_overwrite
 from kitcomp.errors import LoadError
 from kitcomp.tools.formats import FORMATS, LABEL, SUFFIX
 
@@ -24,7 +24,7 @@ from kitcomp.tools.formats import FORMATS, LABEL, SUFFIX
 @click.option("--stock", type=click.IntRange(0), default=0, show_default=True,
               help="Minimum parts per parts tray (default: exactly what the kits need).")
 @click.option("--name", default="", help="Cell name (default: from the kit design).")
-@click.option("-o", "--out", "out", type=click.Path(path_type=Path), required=True,
+@click.option("-o", "--out", "out", type=OUTPUT, required=True,
               help="Folder for init.owl, goal.owl and catalog-v001.xml.")
 @JSON_OPTION
 @reported
@@ -78,7 +78,7 @@ def check_models_command(owl: Path | None, xsd: Path | None, as_json: bool) -> N
 
 @click.command("convert")
 @click.argument("source", type=click.Path(path_type=Path))
-@click.option("-o", "--out", "out", type=click.Path(path_type=Path), required=True,
+@click.option("-o", "--out", "out", type=OUTPUT, required=True,
               help="File to write (or a folder: the source's name with the new suffix).")
 @click.option("--to", "to", type=click.Choice(FORMATS),
               help="Format to write (default: from the output's suffix, else the other one of "
@@ -118,7 +118,7 @@ def convert_command(source: Path, out: Path, to: str | None,
 
 @click.command("example")
 @click.argument("name", required=False)
-@click.option("-o", "--out", "out", type=click.Path(path_type=Path),
+@click.option("-o", "--out", "out", type=OUTPUT,
               help="Folder to copy the example into (new or empty).")
 @JSON_OPTION
 @reported

@@ -52,7 +52,13 @@ def source_format(path: Path) -> str:
     if head.startswith(b"{"):
         raise LoadError("is a scene snapshot (JSON); convert reads OWL or XML instance files",
                         str(path))
-    return "xml" if syntax_of(path) == "kitxml" else "owl"
+    syntax = syntax_of(path)
+    if syntax == "nistsoap":
+        raise LoadError("is NIST's SOAP XML (the XML twin of soapInstances.owl): a domain, not an "
+                        "instance file; convert writes init and goal files (OWL <-> kitcomp XML) "
+                        "and workstation scenes (--to scene); compile and plan read this file "
+                        "as it is", str(path))
+    return "xml" if syntax == "kitxml" else "owl"
 
 
 def target_format(source: Path, out: Path, to: str | None) -> str:
