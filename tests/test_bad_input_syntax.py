@@ -104,6 +104,44 @@ def test_ordinary_nesting_is_read(tmp_path: Path) -> None:
     assert result.exit_code == 0, result.stderr
 
 
+@pytest.mark.parametrize("levels", [245, 256])
+@pytest.mark.parametrize("open_close", [("( ", ") "), ("[ :p ", "] ")], ids=["lists", "blanks"])
+def test_turtle_nested_to_the_limit_is_read(levels: int, open_close: tuple[str, str],
+                                            tmp_path: Path, reference: tuple[str, str]) -> None:
+    """rdflib's Turtle parser recursed past Python's limit at 245 levels of blank nodes (about
+    8 frames a level): a file the depth scan lets through is read whole."""
+    opening, closing = open_close
+    init = _convert(EXAMPLE / "init.owl", "turtle", tmp_path)
+    deep = tmp_path / "deep.ttl"
+    deep.write_text(init.read_text(encoding="utf-8") + "@prefix : <http://x/> .\n:a :b "
+                    + opening * levels + ":c " + closing * levels + ".\n", encoding="utf-8")
+    _compiles_like_the_example(deep, tmp_path / "out", reference)
+
+
+NT = "<http://x/a> <http://x/b> <http://x/c> .\n"
+
+
+@pytest.mark.parametrize(("line", "column", "words"), [
+    ('<http://x/a> <http://x/b> "never closed .', 27, ("expected an object",
+                                                      "a string that is not closed")),
+    ("<http://x/a b> <http://x/b> <http://x/c> .", 1, ("expected a subject",)),
+    ("<http://x/a> b <http://x/c> .", 14, ("expected a predicate (an <IRI>)",)),
+    ("<http://x/a> <http://x/b> <http://x/c>", 39, ("expected '.' ending the triple",
+                                                  "found the end of the line")),
+    ("<http://x/a> <http://x/b> <http://x/c> . <http://x/d>", 42, ("one triple per line",)),
+    ("@prefix x: <http://x/> .", 1, ("expected a subject",)),
+])
+def test_an_ntriples_error_names_its_line_and_column(line: str, column: int,
+                                                     words: tuple[str, ...],
+                                                     tmp_path: Path) -> None:
+    """owlready2's parser read these lines as something else, without a word."""
+    bad = tmp_path / "bad.nt"
+    bad.write_text(NT + "# a comment\n\n" + line + "\n" + NT, encoding="utf-8")
+    refused(invoke(["compile", "--init", bad, "--goal", GOAL, "-o", tmp_path / "out"]), bad,
+            f"line 4, column {column}", ("not valid N-Triples", *words))
+    nothing_in(tmp_path / "out")
+
+
 # ----------------------------------------------------------------------- encodings
 
 @pytest.fixture(scope="module")

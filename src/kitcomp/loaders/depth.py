@@ -73,6 +73,15 @@ def check_depth(data: bytes, syntax: str, path: Path | str) -> None:
     raise _too_deep(data[:offset].count(b"\n") + 1, "brackets", str(path))
 
 
+def deepest_line(data: bytes, syntax: str) -> int:
+    """The line where brackets nest deepest in `data` ("ofn", "turtle", "ntriples" or "pddl")."""
+    import numpy as np
+
+    offsets, levels = _bracket_levels(_cleaned(data, _BRACKETS[syntax], _blanked))
+    offset = int(offsets[int(np.argmax(levels))]) if len(levels) else 0
+    return data[:offset].count(b"\n") + 1
+
+
 def _too_deep(line: int, what: str, source: str) -> LoadError:
     return LoadError(f"line {line}: {what} nested more than {MAX_DEPTH} levels deep; not allowed "
                      "(the parsers cannot read deeper nesting safely)", source)

@@ -90,11 +90,6 @@ def parse(data: bytes, syntax: str, source: str, blank_prefix: str,
     except (ValueError, UnicodeDecodeError, IndexError) as e:
         if written_as is not None:
             raise LoadError(f"not valid {written_as} ({_detail(e)})", source) from None
-        if syntax == "ntriples":
-            from kitcomp.loaders.turtle import explain_ntriples
-
-            raise LoadError(explain_ntriples(data) or f"not valid N-Triples ({_detail(e)})",
-                            source) from None
         raise LoadError(f"not valid {_LABEL[syntax]} ({_detail(e)})", source) from None
     return _triples(sink, blank_prefix)
 

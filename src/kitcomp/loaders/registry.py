@@ -42,6 +42,10 @@ def read_graph(path: Path, blank_prefix: str = "b") -> Graph:
     if syntax in ("rdfxml", "owlxml"):
         check_xml_safety(data, path)
     check_depth(data, syntax, path)
+    if syntax == "ntriples":
+        from kitcomp.loaders.turtle import check_ntriples
+
+        check_ntriples(data, source)
     written_as = None
     if syntax in _CONVERTERS:
         module, function, syntax_out = _CONVERTERS[syntax]
