@@ -64,7 +64,8 @@ def test_the_picture_has_a_top_and_a_side_view(runner: CliRunner, tmp_path: Path
     result = runner.invoke(main, ["check-predicates", str(SCENES / "90-failed-part-dropped.json"),
                                   "--action", PUT_B, "--phase", "post", "--plot", str(png)])
     assert result.exit_code == 1
-    assert result.stderr == ""  # no matplotlib chatter
+    # no matplotlib chatter: only where the picture went
+    assert result.stderr == f"kitcomp: {png}: the scene drawn, coloured by the checks\n"
     data = png.read_bytes()
     assert data[:8] == b"\x89PNG\r\n\x1a\n"
     import matplotlib.image

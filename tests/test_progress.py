@@ -26,10 +26,56 @@ class Recorder:
 
 @needs_java
 def test_planning_reports_its_phases_to_the_callable() -> None:
+    """Each phase with its count: it used to be one call, "planning (lifted) and validating",
+    with no counts."""
     heard = Recorder()
     result = planning.plan(kitcomp.load(EXAMPLE), progress=heard)
     assert result.solved
-    assert any(phase.startswith("planning") for phase, _, _ in heard.calls)
+    n = len(result.steps)
+    assert heard.calls == [("planning (lifted)", 0, 1), ("planning (lifted)", 1, 1),
+                           ("binding parts", 0, 1), ("binding parts", 1, 1),
+                           ("validating", 0, n), ("validating", n, n)]
+
+
+@needs_java
+def test_planning_per_kit_names_each_kit(runner: CliRunner, tmp_path: Path) -> None:
+    cell = tmp_path / "cell"
+    made = runner.invoke(main, ["generate", "--parts-types", "2", "--parts-per-kit", "2",
+                                "--kits", "3", "-o", str(cell)])
+    assert made.exit_code == 0, made.stderr
+    heard = Recorder()
+    result = planning.plan(kitcomp.load(cell), strategy="per-kit", progress=heard)
+    assert result.solved
+    kits = [(phase, done, total) for phase, done, total in heard.calls if total == 3]
+    assert [k[0] for k in kits[:3]] == [f"planning {k}" for k in sorted(
+        {o.name for o in kitcomp.load(cell).problem.objects if o.type == "Kit"})]
+    assert [k[1:] for k in kits] == [(0, 3), (1, 3), (2, 3), (3, 3)]
+    verbose = runner.invoke(main, ["plan", str(cell), "-v"])
+    lines = [ln for ln in verbose.stderr.splitlines() if ln.startswith("kitcomp: planning")]
+    assert lines[0].startswith(f"{'kitcomp: ' + kits[0][0]} (0/3) [")  # the kit, not "Kit"
+
+
+@needs_java
+def test_the_monitor_reports_steps_and_the_goal(tmp_path: Path) -> None:
+    from kitcomp.cli.common import planner_for
+    from kitcomp.execution.monitor import Snapshots, start_run
+    from kitcomp.execution.store import Store
+    from kitcomp.loaders import load_cell_and_knowledge
+    from kitcomp.loaders.scene import read_scene
+    from kitcomp.planning.plans import read_cell_plan
+
+    run = EXAMPLE / "runs" / "part-dropped"
+    model, knowledge = load_cell_and_knowledge(EXAMPLE, [], None, None)
+    files = sorted(p for p in run.glob("*.json") if p.name != "plan.json")
+    snapshots = Snapshots(files, lambda f: read_scene(f, knowledge.class_names()), knowledge,
+                          True)
+    heard = Recorder()
+    steps = list(read_cell_plan(run / "plan.txt", model))
+    report = start_run(model, knowledge, planner_for("enhsp", None, 60), snapshots,
+                       Store.create(tmp_path / "world.sqlite"), steps, heard)
+    counted = [c for c in heard.calls if c[0] == "monitoring steps"]
+    assert [c[1] for c in counted] == list(range(len(report.steps)))
+    assert heard.calls[-1] == ("checking the goal", 0, len(model.problem.goal))
 
 
 def test_the_library_is_silent_by_default(capsys: pytest.CaptureFixture[str]) -> None:

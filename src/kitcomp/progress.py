@@ -11,7 +11,8 @@ turns the calls into something a person sees (on a terminal's stderr). The defau
 
 from __future__ import annotations
 
-from typing import Protocol
+from collections.abc import Callable
+from typing import Protocol, TypeVar
 
 
 class Progress(Protocol):
@@ -23,3 +24,14 @@ class Progress(Protocol):
 
 def silent(phase: str, done: int | None = None, total: int | None = None) -> None:
     """Report nothing (the default)."""
+
+
+T = TypeVar("T")
+
+
+def reported(progress: Progress, phase: str, total: int, work: Callable[[], T]) -> T:
+    """`work()`, with `phase` reported as started (0 of `total` items) and as done."""
+    progress(phase, 0, total)
+    result = work()
+    progress(phase, total, total)
+    return result

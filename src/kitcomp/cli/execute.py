@@ -21,7 +21,7 @@ from kitcomp.cli.common import (
     reported,
     split_paths,
 )
-from kitcomp.cli.feedback import done, progress_shown
+from kitcomp.cli.feedback import done, progress_shown, quiet, say
 from kitcomp.cli.outputs import OUTPUT, in_folder, refuse_overwrite
 from kitcomp.cli.render import report_table
 from kitcomp.cli.report_page import report_html
@@ -187,8 +187,10 @@ def monitor_command(paths: tuple[Path, ...], scenes_dir: Path, plan_file: Path |
                       "report.txt": table, "report.html": page})
     if as_json:
         echo_json(report.to_json())
-    else:
+    elif not quiet():  # -q: the table is in report.txt
         click.echo(table, nl=False)
+    say(f"kitcomp: {out / 'report.html'}: the run's report (and report.txt, report.json; the "
+        "world model in world.sqlite)")
     sys.exit(MONITOR_EXIT.get(report.status, 1))
 
 

@@ -66,7 +66,8 @@ def verbosity_options() -> list[click.Option]:
 
 
 class _Lines:
-    """Phases as plain lines: `kitcomp: planning kit (3/20) 1.2 s`."""
+    """Phases as plain lines: `kitcomp: planning kit_3 (2/20) [1.2 s]`: a line when a phase
+    starts or moves on, none when it only says it is done."""
 
     def __init__(self) -> None:
         self.started = time.perf_counter()
@@ -74,7 +75,7 @@ class _Lines:
 
     def __call__(self, phase: str, done: int | None = None, total: int | None = None) -> None:
         count = f" ({done}/{total})" if done is not None and total else ""
-        if phase != self.phase or count:
+        if phase != self.phase or (count and done != total):
             self.phase = phase
             click.echo(f"kitcomp: {phase}{count} [{time.perf_counter() - self.started:.1f} s]",
                        err=True)
@@ -104,11 +105,19 @@ class _Live:
 
     def __call__(self, phase: str, done: int | None = None, total: int | None = None) -> None:
         task = self.tasks.get(phase)
-        if task is None:
+        if task is None and self._counting(total):  # the next item of one count: the same bar
+            task = self.tasks[phase] = self.current
+        elif task is None:
             self._finish_current()
             task = self.tasks[phase] = self.view.add_task(phase, total=total)
         self.current = task
-        self.view.update(task, completed=done or 0, total=total)
+        self.view.update(task, description=phase, completed=done or 0, total=total)
+
+    def _counting(self, total: int | None) -> bool:
+        """Whether the current phase counts items out of the same `total` (planning kit 3 of
+        20, then kit 4 of 20: one bar, named after the item it is at)."""
+        return (total is not None and self.current is not None
+                and self.view.tasks[self.current].total == total)
 
     def _finish_current(self) -> None:
         if self.current is not None:

@@ -17,7 +17,7 @@ from kitcomp.cli.common import (
     read_scene_file,
     reported,
 )
-from kitcomp.cli.feedback import progress_shown
+from kitcomp.cli.feedback import progress_shown, say
 from kitcomp.cli.outputs import OUTPUT, refuse_overwrite
 from kitcomp.cli.render import check_lines, diagnosis_lines, literal_text, relation_line
 
@@ -79,6 +79,7 @@ def check_predicates_command(scene: Path, action: str | None, phase: str,
 
         label = f"{scene.name}: {action} ({phase})" if action else scene.name
         plot_scene(snapshot, checks, plot, label)
+        say(f"kitcomp: {plot}: the scene drawn, coloured by the checks")
     spatial = [c for c in checks if c.holds is not None]
     all_hold = all(c.ok for c in spatial)
     diagnoses = diagnose(knowledge, step, phase, checks) if step is not None else []

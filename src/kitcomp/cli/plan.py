@@ -95,8 +95,8 @@ def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
 
     if (domain_file is None) != (problem_file is None):
         raise KitcompError("--domain and --problem go together")
-    written = PLAN_FILES if domain_file is None else PLAN_FILES[:2]
-    refuse_overwrite(in_folder(out, *written), paths, init, goal, domain_file, problem_file)
+    names = PLAN_FILES if domain_file is None else PLAN_FILES[:2]
+    refuse_overwrite(in_folder(out, *names), paths, init, goal, domain_file, problem_file)
     if domain_file is not None and problem_file is not None:
         if paths or init or goal:
             raise KitcompError("give either ontology files / a cell, or --domain and --problem")
@@ -127,8 +127,7 @@ def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
         times = dict(result.times)
         times["compile"] = times.get("compile", 0.0) + compile_seconds
         result = replace(result, times=times)
-    if out is not None and result.solved:
-        _write_plan(out, result, model, formulation)
+    written = _write_plan(out, result, model, formulation) if out and result.solved else []
     if domain_file is None:
         read = model
     why = _why(read, result) if explain_steps and read is not None else None
@@ -139,6 +138,8 @@ def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
         for line in why_lines(*why) if why else ():
             click.echo(line)
     say(_plan_summary(result))
+    if written:
+        say(f"kitcomp: {out}: {', '.join(p.name for p in written)} written")
     sys.exit(PLAN_EXIT[result.status])
 
 
@@ -190,7 +191,7 @@ def _plan_summary(result: PlanResult) -> str:
     return f"kitcomp: {head} ({result.planner}{config}; {timing})"
 
 
-def _write_plan(out: Path, result: Any, model: Any, formulation: str) -> None:
+def _write_plan(out: Path, result: Any, model: Any, formulation: str) -> list[Path]:
     """plan.txt, plan.json and the PDDL, each streamed to its file as it is made; the files are
     swapped in as one set."""
     import contextlib
@@ -219,4 +220,4 @@ def _write_plan(out: Path, result: Any, model: Any, formulation: str) -> None:
         with contextlib.suppress(PlanningError):
             if formulation == "lifted":
                 files.update(pddl(abstraction(model).lifted, "lifted-"))
-    write_texts(out, files)
+    return write_texts(out, files)

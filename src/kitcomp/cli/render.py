@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from kitcomp.execution.fmea import Diagnosis
-    from kitcomp.execution.records import Report
+    from kitcomp.execution.records import Report, StepRecord
     from kitcomp.model.plan import PlanStep
     from kitcomp.perception.checks import Check
     from kitcomp.planning.justify import Link
@@ -71,18 +71,14 @@ def relation_line(row: dict[str, Any]) -> str:
 
 
 def report_table(report: Report) -> str:
-    """The monitor's report: each step, where it was checked, failure modes, decisions."""
-    lines = [f"{'step':>4}  {'action':<72} {'checked on':<10} result"]
-    for r in report.steps:
-        phases = [p for p in (r.pre, r.post) if p is not None]
-        on = "/".join(dict.fromkeys(p.checked_on for p in phases))
-        if r.pre is not None and r.pre.failed:
-            result = "PRE FAILED: " + ", ".join(failed_literals(r.pre.failed))
-        elif r.post is not None and r.post.failed:
-            result = "FAILED: " + ", ".join(failed_literals(r.post.failed))
-        else:
-            result = "ok" if r.post is not None else "not run"
-        lines.append(f"{r.number:>4}  {r.action:<72} {on:<10} {result}")
+    """The monitor's report: each step, where it was checked, failure modes, decisions; the
+    columns as wide as their widest entry, so that long actions keep the table aligned."""
+    rows = [(f"{r.number}", r.action, _checked_on(r), _result(r)) for r in report.steps]
+    head = ("step", "action", "checked on", "result")
+    widths = [max([len(head[i]), *(len(row[i]) for row in rows)]) for i in range(3)]
+    lines = [_row(head, widths)]
+    for r, row in zip(report.steps, rows, strict=True):
+        lines.append(_row(row, widths))
         for m in r.failure_modes:
             lines.append(f"{'':>6}failure mode {m['name']}: {m['description']} "
                          f"(S {m['severity']}, O {m['occurrence']}, D {m['detection']}, "
@@ -95,6 +91,25 @@ def report_table(report: Report) -> str:
     for g in report.goal:
         lines.append(f"  {'ok ' if g['holds'] else 'NO '} {g['condition']}")
     return "\n".join(lines) + "\n"
+
+
+def _row(cells: Sequence[str], widths: Sequence[int]) -> str:
+    number, action, on, result = cells
+    return (f"{number:>{widths[0]}}  {action:<{widths[1]}}  {on:<{widths[2]}}  "
+            f"{result}").rstrip()
+
+
+def _checked_on(r: StepRecord) -> str:
+    phases = [p for p in (r.pre, r.post) if p is not None]
+    return "/".join(dict.fromkeys(p.checked_on for p in phases))
+
+
+def _result(r: StepRecord) -> str:
+    if r.pre is not None and r.pre.failed:
+        return "PRE FAILED: " + ", ".join(failed_literals(r.pre.failed))
+    if r.post is not None and r.post.failed:
+        return "FAILED: " + ", ".join(failed_literals(r.post.failed))
+    return "ok" if r.post is not None else "not run"
 
 
 def _given(steps: Sequence[PlanStep], found: Sequence[Link]

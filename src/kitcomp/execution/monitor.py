@@ -178,6 +178,7 @@ class Monitor:
         return self.report
 
     def _finish(self, scene: Scene, state: State) -> Report:
+        self.progress("checking the goal", 0, len(self.model.problem.goal))
         ev = Evaluator(self.knowledge, scene)
         ok = True
         for g in self.model.problem.goal:

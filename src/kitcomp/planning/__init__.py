@@ -49,7 +49,7 @@ from kitcomp.planning.files import (
     unsolvable_reason,
 )
 from kitcomp.planning.lifted import Abstraction, BindError, abstraction, bind
-from kitcomp.progress import Progress, silent
+from kitcomp.progress import Progress, reported, silent
 
 __all__ = ["DEFAULT_VALIDATOR", "ENHSP_DEFAULT", "ENHSP_LIFTED_DEFAULT", "ENHSP_PRESETS",
            "VALIDATORS", "PlanResult", "PlanStep", "Status", "Validator", "check_java",
@@ -90,7 +90,7 @@ class _Run:
                  default: str, validator: Validator = DEFAULT_VALIDATOR,
                  read: own_validator.ReadBack | None = None) -> None:
         self.planner, self.timeout, self.validator = planner, timeout, validator
-        self.read = read
+        self.read, self.progress = read, silent  # progress: hears of each phase, with counts
         self.started = time.perf_counter()
         self.text = configuration
         self.config: EngineConfig | None = None
@@ -172,12 +172,14 @@ def _verdict(validator: Validator, ours: str | None, theirs: str | None) -> str 
 
 def _faithful(model: Compiled, run: _Run, times: dict[str, float]) -> PlanResult:
     names = Names(model)
-    status, raw, message, seconds, label = run.solve(model, names)
+    status, raw, message, seconds, label = reported(run.progress, "planning (faithful)", 1,
+                                                    lambda: run.solve(model, names))
     times["plan"] = times.get("plan", 0.0) + seconds
     if status != "solved":
         return PlanResult(status, (), run.planner, label, times, message)
     steps = _named(raw, names)
-    why = _check(model, names, steps, times, run.validator, run.read)
+    why = reported(run.progress, "validating", len(steps),
+                   lambda: _check(model, names, steps, times, run.validator, run.read))
     if why is not None:
         return PlanResult("error", (), run.planner, label, times,
                           f"the planner's plan does not validate: {why}",
@@ -188,7 +190,8 @@ def _faithful(model: Compiled, run: _Run, times: dict[str, float]) -> PlanResult
 
 def _lifted(model: Compiled, ab: Abstraction, run: _Run, times: dict[str, float]) -> PlanResult:
     lifted_names = Names(ab.lifted)
-    status, raw, message, seconds, ran = run.solve(ab.lifted, lifted_names)
+    status, raw, message, seconds, ran = reported(run.progress, "planning (lifted)", 1,
+                                                  lambda: run.solve(ab.lifted, lifted_names))
     label = f"{ran} (lifted: {ab.parts} parts in {len(ab.groups)} groups)"
     times["plan"] = seconds
     if status == "timeout":
@@ -197,12 +200,14 @@ def _lifted(model: Compiled, ab: Abstraction, run: _Run, times: dict[str, float]
         return _fallback(model, run, times, label, message or status)
     started = time.perf_counter()
     try:
-        steps = bind(ab, _named(raw, lifted_names), State.initial(model.problem))
+        steps = reported(run.progress, "binding parts", 1, lambda: bind(
+            ab, _named(raw, lifted_names), State.initial(model.problem)))
     except BindError as e:
         times["bind"] = time.perf_counter() - started
         return _fallback(model, run, times, label, str(e))
     times["bind"] = time.perf_counter() - started
-    why_not = _check(model, Names(model), steps, times, run.validator, run.read)
+    why_not = reported(run.progress, "validating", len(steps), lambda: _check(
+        model, Names(model), steps, times, run.validator, run.read))
     if why_not is not None:
         return PlanResult("error", (), run.planner, label, times, "the bound plan does not "
                           f"validate against the faithful problem: {why_not}",
@@ -221,6 +226,7 @@ def _fallback(model: Compiled, run: _Run, times: dict[str, float], label: str,
                           f"lifted: {why}; no time left for the faithful problem")
     faithful = _Run(run.planner, None if run.config is not None else run.text, left,
                     ENHSP_DEFAULT, run.validator, run.read)
+    faithful.progress = run.progress
     result = _faithful(model, faithful, times)
     return PlanResult(result.status, result.steps, run.planner,
                       f"{label}, then {result.configuration} (faithful)", result.times,
@@ -247,15 +253,15 @@ def _per_kit(model: Compiled, ab: Abstraction | None, split: Split, run: _Run,
     label = run.label()
     if ab is not None:
         label += f" (lifted: {ab.parts} parts in {len(ab.groups)} groups)"
-        progress("binding parts", None, None)
         started = time.perf_counter()
         try:
-            steps = tuple(bind(ab, steps, State.initial(model.problem)))
+            steps = reported(progress, "binding parts", 1, lambda: tuple(bind(
+                ab, steps, State.initial(model.problem))))
         except BindError as e:
             return str(e)
         times["bind"] = time.perf_counter() - started
-    progress("validating", None, None)
-    why = _check(model, Names(model), steps, times, run.validator, run.read)
+    why = reported(progress, "validating", len(steps), lambda: _check(
+        model, Names(model), steps, times, run.validator, run.read))
     if why is not None:
         return PlanResult("error", (), run.planner, label, times, "the per-kit plan does not "
                           f"validate against the faithful problem: {why}",
@@ -337,6 +343,7 @@ def _plan(model: Compiled, planner: str, configuration: str | None, timeout: flo
     ab = None
     default = ENHSP_DEFAULT if formulation == "faithful" else ENHSP_LIFTED_DEFAULT
     run = _Run(planner, configuration, timeout, default, validator)  # checks the configuration
+    run.progress = progress
     if validator in ("kitcomp", "both"):
         run.read = own_validator.ReadBack(model)
     if formulation == "lifted":
@@ -358,8 +365,6 @@ def _plan(model: Compiled, planner: str, configuration: str | None, timeout: flo
                               validator=validator, strategy="per-kit")
         note = f"per-kit: {done}"
         times["per-kit"] = times.pop("plan", 0.0)
-    progress(f"planning ({'lifted' if ab is not None else 'faithful'}) and validating",
-             None, None)
     result = _lifted(model, ab, run, times) if ab is not None else _faithful(model, run, times)
     if not note:
         return result

@@ -291,7 +291,7 @@ def plan_per_kit(model: Compiled, split: Split, solve: Solver,
     planned = reused = 0
     total = len(split.groups)
     for i, (key, goal) in enumerate(split.groups, start=1):
-        progress(f"planning {split.key_type}", i - 1, total)
+        progress(f"planning {key}", i - 1, total)  # the kit's name: "planning kit_3 (2/20)"
         view = buckets.view(key)
         own = _own(key, scopes, model)
         shape = _shape(view, own, goal, scopes)
@@ -313,7 +313,7 @@ def plan_per_kit(model: Compiled, split: Split, solve: Solver,
                                  for s in sub_steps)
         buckets.put_back(key, view)
         steps.extend(sub_steps)
-    progress(f"planning {split.key_type}", total, total)
+    progress(f"planned {total} sub-problems, one per {split.key_type}", total, total)
     return PerKit("solved", tuple(steps), f"{total} {split.key_type} sub-problems, {planned} "
                   f"planned, {reused} reused by renaming", planned, reused)
 

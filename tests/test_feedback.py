@@ -1,0 +1,73 @@
+"""What the command line tells a person: where each output went (not under -q), the monitor's
+table aligned whatever the length of its actions, and nothing but errors under -q."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from click.testing import CliRunner
+
+from kitcomp.cli import main
+from kitcomp.cli.render import report_table
+from kitcomp.execution.records import PhaseRecord, Report, StepRecord
+from kitcomp.loaders.plan import parse_step
+
+from .conftest import EXAMPLE, needs_java
+
+SCENE = EXAMPLE / "scenes" / "00-initial.json"
+RUN = EXAMPLE / "runs" / "part-dropped"
+
+
+def _record(number: int, text: str, on: str = "snapshot") -> StepRecord:
+    phase = PhaseRecord(on, f"{number:03d}.json")
+    return StepRecord(number, parse_step(text), phase, phase)
+
+
+def test_the_monitor_table_stays_aligned_past_72_characters() -> None:
+    long = "take-part robot_1 part_gripper_of_the_left_arm_1 part_a_tray_on_the_far_table " \
+           "part_gripper work_table_1 kit_a2b2c1_of_order_12345"
+    report = Report([_record(1, "attach-eff robot_1 tray_gripper tray_gripper_holder"),
+                     _record(2, long, "twin"), _record(10, "put-kit robot_1 kit finished")],
+                    status="goal-reached", message="the goal holds")
+    rows = report_table(report).splitlines()[:4]
+    assert len(f"({long})") > 72
+    starts = {row.index(on) for row in rows for on in ("checked on", "snapshot", "twin")
+              if on in row}
+    assert len(starts) == 1, rows  # the third column starts at one place on every row
+    assert rows[3].startswith("  10  (put-kit")
+
+
+def test_check_predicates_says_where_the_picture_went(tmp_path: Path) -> None:
+    png = tmp_path / "scene.png"
+    result = CliRunner().invoke(main, ["check-predicates", str(SCENE), "--plot", str(png)])
+    assert result.exit_code == 0, result.stderr
+    assert result.stderr.splitlines() == [f"kitcomp: {png}: the scene drawn, coloured by the "
+                                          "checks"]
+    assert png.stat().st_size > 10_000
+    quiet = CliRunner().invoke(main, ["check-predicates", str(SCENE), "--plot", str(png), "-q"])
+    assert quiet.exit_code == 0 and quiet.stderr == ""
+
+
+@needs_java
+def test_the_monitor_says_where_its_report_went_and_is_quiet_under_q(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    args = ["monitor", str(EXAMPLE), "--scenes", str(RUN), "--plan", str(RUN / "plan.txt"),
+            "--simulate", "-o", str(out)]
+    loud = CliRunner().invoke(main, args)
+    assert loud.exit_code == 0, loud.stderr
+    assert f"kitcomp: {out / 'report.html'}: the run's report" in loud.stderr
+    assert loud.stdout.startswith("step  action")
+    quiet = CliRunner().invoke(main, [*args, "-q"])
+    assert quiet.exit_code == 0
+    assert (quiet.stdout, quiet.stderr) == ("", "")
+    assert (out / "report.txt").read_text(encoding="utf-8") == loud.stdout
+
+
+@needs_java
+def test_plan_says_where_its_files_went(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    result = CliRunner().invoke(main, ["plan", str(EXAMPLE), "-o", str(out)])
+    assert result.exit_code == 0, result.stderr
+    assert result.stderr.splitlines()[-1] == (
+        f"kitcomp: {out}: plan.txt, plan.json, domain.pddl, problem.pddl, lifted-domain.pddl, "
+        "lifted-problem.pddl written")
