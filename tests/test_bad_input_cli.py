@@ -20,7 +20,7 @@ from .refusals import invoke, nothing_in, refused
 SCENE = EXAMPLE / "scenes" / "00-initial.json"
 RUN = EXAMPLE / "runs" / "part-dropped"
 PLAN = Path(__file__).parent / "data" / "a2b2c1-plan.txt"
-CRCL = Path(__file__).parent / "data" / "crcl" / "CRCLProgramInstance.xsd"  # NIST's CRCL schema
+CRCL = Path(__file__).parents[1] / "schemas" / "crcl" / "CRCLProgramInstance.xsd"  # NIST's
 
 
 @pytest.mark.parametrize(("argv", "line"), [

@@ -14,7 +14,8 @@ from .conftest import EXAMPLE, ROOT
 
 PLAN = Path(__file__).parent / "data" / "a2b2c1-plan.txt"
 SCENE = EXAMPLE / "scenes" / "00-initial.json"
-CRCL_SCHEMA = ROOT / "tests" / "data" / "crcl" / "CRCLProgramInstance.xsd"
+CRCL_SCHEMA = ROOT / "schemas" / "crcl" / "CRCLProgramInstance.xsd"  # NIST's, shipped
+CRCL_EXAMPLE = ROOT / "tests" / "data" / "crcl" / "programExample.xml"
 
 
 def _program(runner: CliRunner, tmp_path: Path, *extra: str) -> tuple[str, bytes]:
@@ -32,10 +33,22 @@ def test_a2b2c1_program_validates_against_the_crcl_schema(
     assert "valid against the schema" in output
 
 
+def test_validate_uses_the_shipped_crcl_schema(runner: CliRunner, tmp_path: Path) -> None:
+    """`--validate` needs no schema file: NIST's is installed with kitcomp."""
+    from kitcomp.resources import data_dir
+
+    assert (data_dir("schemas") / "crcl" / "CRCLProgramInstance.xsd").is_file()
+    output, _ = _program(runner, tmp_path, "--validate")
+    assert "valid against the schema" in output
+    doc = json.loads(runner.invoke(main, ["commands", str(PLAN), "--scene", str(SCENE),
+                                          "--validate", "--json"]).stdout)
+    assert doc["valid"] is True
+
+
 def test_nists_example_program_validates_and_a_broken_one_does_not(tmp_path: Path) -> None:
     from kitcomp.execution.crcl import validate_program
 
-    example = (CRCL_SCHEMA.parent / "programExample.xml").read_bytes()
+    example = CRCL_EXAMPLE.read_bytes()
     assert validate_program(example, CRCL_SCHEMA) == []
     broken = example.replace(b"InitCanon>", b"InitCanonical>")
     assert validate_program(broken, CRCL_SCHEMA) != []

@@ -71,3 +71,23 @@ def test_plan_says_where_its_files_went(tmp_path: Path) -> None:
     assert result.stderr.splitlines()[-1] == (
         f"kitcomp: {out}: plan.txt, plan.json, domain.pddl, problem.pddl, lifted-domain.pddl, "
         "lifted-problem.pddl written")
+
+
+def test_nists_warnings_are_one_line_per_kind_and_v_lists_each(tmp_path: Path) -> None:
+    """Compiling NIST's files said 13 warning lines; the same check on many objects or files
+    is now one line with a count."""
+    nist = Path(__file__).parent / "data" / "nist"
+    args = ["compile", str(nist / "soapInstances.owl"), "--init",
+            str(nist / "kittingInstancesInit1.owl"), "--goal",
+            str(nist / "kittingInstancesGoal1.owl"), "-o", str(tmp_path / "out")]
+    each = CliRunner().invoke(main, [*args, "-v"])
+    grouped = CliRunner().invoke(main, args)
+    assert each.exit_code == grouped.exit_code == 0, grouped.stderr
+    every = [ln for ln in each.stderr.splitlines() if ln.startswith("kitcomp: warning: ")]
+    lines = grouped.stderr.splitlines()
+    assert all(ln.startswith("kitcomp: warning: ") for ln in lines), lines
+    assert len(every) == 13 and len(lines) == 4, lines
+    counted = [int(ln.rsplit("(and ", 1)[1].split()[0]) + 1 if "more like it" in ln else 1
+               for ln in lines]
+    assert sum(counted) == len(every)
+    assert sum("is declared in kit_1 by its location" in ln for ln in lines) == 1

@@ -87,7 +87,7 @@ def _run(*args: str) -> tuple[int, list[str], list[str]]:
 
 
 def test_check_predicates_lists_every_part_in_its_tray_with_a_warning_per_disagreement() -> None:
-    code, out, err = _run("check-predicates", str(GEARBOX))
+    code, out, err = _run("check-predicates", str(GEARBOX), "-v")  # -v: each warning
     assert code == 0
     assert sum(line.startswith("(part-location-partstray ") for line in out) == 33
     assert "(endeffector-location-endeffectorholder part_gripper part_gripper_holder)" in out
@@ -96,10 +96,13 @@ def test_check_predicates_lists_every_part_in_its_tray_with_a_warning_per_disagr
     assert declared[0] == (f"kitcomp: warning: {GEARBOX}: GearBox_base_1 is declared in "
                            "GearBox_base_tray by its location, but its geometry is not (RestsIn "
                            "nor ContainedIn nor PartiallyIn holds); the declaration wins")
+    _, _, grouped = _run("check-predicates", str(GEARBOX))  # without -v: one line, counted
+    assert [ln for ln in grouped if "declared in" in ln] == [
+        f"{declared[0]} (and {ON_EDGE - 1} more like it; -v shows each)"]
 
 
 def test_trust_geometry_lets_the_geometry_win() -> None:
-    code, out, err = _run("check-predicates", str(GEARBOX), "--trust", "geometry")
+    code, out, err = _run("check-predicates", str(GEARBOX), "--trust", "geometry", "-v")
     assert code == 0
     assert sum(line.startswith("(part-location-partstray ") for line in out) == 33 - ON_EDGE
     assert sum("the geometry wins" in ln for ln in err) == ON_EDGE
@@ -149,7 +152,7 @@ def test_a_declaration_of_an_unknown_object_is_refused() -> None:
 
 def test_a_workstation_in_owl_is_a_scene_as_its_xml_twin_would_be() -> None:
     code, out, err = _run("check-predicates", str(NIST / "kittingInstancesInit1.owl"),
-                          "--ontology", str(NIST / "soapInstances.owl"))
+                          "--ontology", str(NIST / "soapInstances.owl"), "-v")
     assert code == 0
     for fact in ("(part-has-physicalLocation-refObject-partsTray part_a_1 part_a_tray)",
                  "(partsVessel-has-part part_c_tray part_c_1)",

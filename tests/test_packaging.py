@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import os
+import re
+import shutil
 import subprocess
 import sys
 import venv
@@ -46,6 +48,16 @@ def test_wheel_carries_example_types_marker_and_licence(wheel: Path) -> None:
     for rel in ("init.owl", "goal.owl", "catalog-v001.xml", "scenes/00-initial.json",
                 "runs/part-dropped/plan.txt"):
         assert f"kitcomp/data/examples/a2b2c1/{rel}" in names, rel
+
+
+def test_wheel_carries_the_crcl_schema_and_the_docs(wheel: Path) -> None:
+    """`commands --validate` and the documents the help names work from the wheel alone."""
+    names = set(zipfile.ZipFile(wheel).namelist())
+    for xsd in ("CRCLProgramInstance.xsd", "CRCLCommands.xsd", "DataPrimitives.xsd",
+                "README.md"):
+        assert f"kitcomp/data/schemas/crcl/{xsd}" in names, xsd
+    for doc in ("json.md", "nist.md", "bad-input.md", "planning.md"):
+        assert f"kitcomp/data/docs/{doc}" in names, doc
 
 
 def test_metadata_names_licence_urls_classifiers_and_extras(wheel: Path) -> None:
@@ -134,27 +146,72 @@ def _run(exe: Path, *args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
                           timeout=600)
 
 
+README = (ROOT / "README.md").read_text(encoding="utf-8")
+#: What a clone holds that a copy of it for building need not.
+NOT_IN_A_CLONE = shutil.ignore_patterns(".git", ".venv", "build", "dist", "__pycache__", ".*_cache")
+
+
+def _readme_wheel_lines() -> tuple[str, list[str]]:
+    """The README's line that builds the wheel, and the block that installs and runs it."""
+    said = re.search(r"Anywhere else, from the wheel \(`([^`]+)`.*?\n```\n(.*?)^```", README,
+                     re.S | re.M)
+    assert said is not None, "the README's wheel section moved"
+    lines = [ln.split("#", 1)[0].strip() for ln in said.group(2).splitlines()]
+    return said.group(1), [ln for ln in lines if ln]
+
+
+def _shell(line: str, bin_dir: Path, cwd: Path) -> subprocess.CompletedProcess[str]:
+    """`line` as a user pastes it into a shell whose PATH starts with the venv's bin/."""
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}
+    env["PATH"] = f"{bin_dir}{os.pathsep}{env.get('PATH', '')}"
+    return subprocess.run(["bash", "-c", line], cwd=cwd, capture_output=True, text=True,
+                          env=env, timeout=900)
+
+
+def test_the_readme_builds_one_wheel_and_names_it() -> None:
+    build, lines = _readme_wheel_lines()
+    assert "--no-deps" in build.split()  # else pip wheel writes every dependency's wheel too
+    version = _metadata_version()
+    assert lines[0].startswith(f'pip install "dist/kitcomp-{version}-py3-none-any.whl['), lines
+
+
+def _metadata_version() -> str:
+    found = re.search(r'^version = "([^"]+)"', (ROOT / "pyproject.toml").read_text(), re.M)
+    assert found is not None
+    return found.group(1)
+
+
 @pytest.mark.slow
-def test_the_wheel_works_in_a_fresh_venv_outside_the_repository(wheel: Path,
-                                                                 tmp_path: Path) -> None:
-    """pip install kitcomp.whl into a new venv; example, plan and check-predicates there."""
+def test_the_readme_install_lines_work_as_pasted_in_a_fresh_venv(tmp_path: Path) -> None:
+    """The README's wheel lines, pasted: build in a copy of the clone, install into a new venv,
+    then run the example, a plan and the checks from a folder outside the repository."""
+    build, lines = _readme_wheel_lines()
+    clone = tmp_path / "clone"
+    shutil.copytree(ROOT, clone, ignore=NOT_IN_A_CLONE)
     env_dir = tmp_path / "venv"
     venv.create(env_dir, with_pip=True)
     bin_dir = env_dir / "bin"
-    install = _run(bin_dir / "python", "-m", "pip", "install", "--quiet", f"{wheel}[plot]",
-                   cwd=tmp_path)
+    built = _shell(build, bin_dir, clone)
+    if built.returncode != 0 and "network" in built.stderr.lower():
+        pytest.skip(f"cannot fetch the build backend here: {built.stderr[-300:]}")
+    assert built.returncode == 0, built.stderr[-2000:]
+    assert [p.name for p in (clone / "dist").iterdir()] == [
+        f"kitcomp-{_metadata_version()}-py3-none-any.whl"]  # the wheel alone
+    install = _shell(lines[0], bin_dir, clone)
     if install.returncode != 0:
         if "No matching distribution" in install.stderr or "network" in install.stderr.lower():
             pytest.skip(f"cannot install the dependencies here: {install.stderr[-300:]}")
         pytest.fail(install.stderr[-2000:])
     work = tmp_path / "work"
     work.mkdir()
-    kitcomp = bin_dir / "kitcomp"
-    example = _run(kitcomp, "example", "a2b2c1", "-o", "cell", cwd=work)
-    assert example.returncode == 0, example.stderr
-    plan = _run(kitcomp, "plan", "cell", cwd=work)
-    assert plan.returncode == 0, plan.stderr
-    assert "(take-kit robot_1 kit_a2b2c1" in plan.stdout
+    for line in lines[1:]:
+        ran = _shell(line, bin_dir, work)
+        assert ran.returncode == 0, (line, ran.stderr[-2000:])
+    assert "(take-kit robot_1 kit_a2b2c1" in _shell("kitcomp plan cell", bin_dir, work).stdout
+    _the_installed_commands_work(bin_dir / "kitcomp", work)
+
+
+def _the_installed_commands_work(kitcomp: Path, work: Path) -> None:
     put_b = "put-part robot_1 part_b_1 kit_a2b2c1 work_table_1 part_b_tray"
     good = _run(kitcomp, "check-predicates", "cell/scenes/06-after-put-part-b.json",
                 "--action", put_b, "--phase", "post", cwd=work)
@@ -167,3 +224,12 @@ def test_the_wheel_works_in_a_fresh_venv_outside_the_repository(wheel: Path,
     for scene in sorted((work / "cell" / "scenes").glob("*.json")):
         listed = _run(kitcomp, "check-predicates", str(scene), cwd=work)
         assert listed.returncode == 0, (scene, listed.stderr)
+    plan = _run(kitcomp, "plan", "cell", "-o", "p", "-q", cwd=work)
+    assert plan.returncode == 0, plan.stderr
+    program = _run(kitcomp, "commands", "p/plan.txt", "--scene", "cell/scenes/00-initial.json",
+                   "-o", "program.xml", "--validate", cwd=work)
+    assert program.returncode == 0, program.stderr
+    assert "valid against the schema" in program.stdout
+    docs = _run(kitcomp, "--help", cwd=work).stdout
+    folder = Path(docs.rstrip().splitlines()[-1].strip())
+    assert (folder / "json.md").is_file() and "site-packages" in str(folder)

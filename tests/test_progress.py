@@ -129,7 +129,9 @@ def test_quiet_drops_the_lines_that_only_say_what_was_written(runner: CliRunner,
 
 def test_quiet_silences_scene_and_convert_warnings_and_the_commands_summary(
         runner: CliRunner, tmp_path: Path) -> None:
-    workstation = EXAMPLE / "workstation.xml"  # in no namespace: read with a warning
+    workstation = tmp_path / "workstation.xml"  # in a foreign namespace: read with a warning
+    workstation.write_text((EXAMPLE / "workstation.xml").read_text(encoding="utf-8").replace(
+        "<KittingWorkstation ", '<KittingWorkstation xmlns="urn:elsewhere" ', 1), "utf-8")
     plan = Path(__file__).parent / "data" / "a2b2c1-plan.txt"
     args = ["commands", str(plan), "--scene", str(workstation), "-o", str(tmp_path / "p.xml")]
     loud = runner.invoke(main, args)

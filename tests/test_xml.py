@@ -448,7 +448,7 @@ def test_the_workstation_file_is_the_initial_scene() -> None:
     # the file's location types say more than the geometry: the trays are on the parts stand
     assert xml.get("part_b_tray").declared == (("On", "parts_stand"),)
     assert xml.tolerance == json_scene.tolerance
-    assert len(warnings) == 1 and "not validated" in warnings[0]
+    assert warnings == ()  # in no namespace: NIST's format, read by element name as documented
 
 
 def _output(runner: CliRunner, argv: list[str]) -> Result:
@@ -463,11 +463,19 @@ def test_check_predicates_reads_the_workstation_as_the_json_scene(runner: CliRun
     assert xml.stdout.splitlines()[:-1] == js.stdout.splitlines()[:-1]
     assert xml.stdout.splitlines()[-1].replace(str(WORKSTATION), str(INITIAL)) == \
         js.stdout.splitlines()[-1]
-    warning = xml.stderr.splitlines()
-    assert len(warning) == 1
-    assert warning[0].startswith(f"kitcomp: warning: {WORKSTATION}: ")
-    assert "not validated" in warning[0] and "in no namespace" in warning[0]
+    assert xml.stderr == ""  # no namespace: NIST's format, read as documented, every run silent
     assert js.stderr == ""
+
+
+def test_a_workstation_in_a_foreign_namespace_is_read_with_a_warning(runner: CliRunner,
+                                                                     tmp_path: Path) -> None:
+    foreign = tmp_path / "workstation.xml"
+    foreign.write_text(WORKSTATION.read_text(encoding="utf-8").replace(
+        "<KittingWorkstation ", '<KittingWorkstation xmlns="urn:elsewhere" ', 1), "utf-8")
+    xml = _output(runner, ["check-predicates", str(foreign)])
+    (warning,) = xml.stderr.splitlines()
+    assert warning.startswith(f"kitcomp: warning: {foreign}: ")
+    assert "in namespace urn:elsewhere" in warning and "not validated" in warning
 
 
 @pytest.mark.parametrize("argv", [
@@ -747,7 +755,7 @@ def test_convert_workstation_to_scene_json_checks_the_same(
     result = runner.invoke(main, ["convert", str(WORKSTATION), "-o", str(out)])
     assert result.exit_code == 0, result.stderr
     assert "scene snapshot" in result.stdout
-    assert "not validated" in result.stderr
+    assert result.stderr == ""
     converted = _output(runner, ["check-predicates", str(out)])
     original = _output(runner, ["check-predicates", str(INITIAL)])
     assert converted.stdout.splitlines()[:-1] == original.stdout.splitlines()[:-1]

@@ -8,8 +8,8 @@
 
     kitcomp check-predicates examples/a2b2c1/workstation.xml
 
-  reads it as it reads scenes/00-initial.json and finds the same relations; being outside the
-  kitcomp namespace, it is read by element names and not validated (one warning says so).
+  reads it as it reads scenes/00-initial.json and finds the same relations; in no namespace, as
+  NIST's files are, it is read by element names and not validated against kitcomp's schema.
   The workstation itself is the world frame.
 -->
 <KittingWorkstation xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance">

@@ -10,7 +10,7 @@ ONTOLOGY_FILES = ("kitting.owl", "soap.owl", "fmea.owl")
 
 
 def data_dir(kind: str) -> Path:
-    """The folder of shipped `kind` files ("ontologies", "schemas" or "examples")."""
+    """The folder of shipped `kind` files ("ontologies", "schemas", "examples" or "docs")."""
     packaged = Path(str(resources.files("kitcomp"))) / "data" / kind
     if packaged.is_dir():
         return packaged

@@ -9,6 +9,8 @@ away (a closed pipe, as a shell reports a tool that SIGPIPE ended).
 
 from __future__ import annotations
 
+from typing import Any
+
 import click
 
 from kitcomp.cli.common import Main
@@ -25,7 +27,20 @@ from kitcomp.cli.tools import (
 )
 
 
-@click.group("kitcomp", cls=Main, context_settings={"help_option_names": ["-h", "--help"]})
+class _Kitcomp(Main):
+    """The group; its help ends with where the documents it names are installed."""
+
+    def format_epilog(self, ctx: click.Context, formatter: Any) -> None:
+        from kitcomp.resources import data_dir
+
+        formatter.write_paragraph()
+        formatter.write_text("kitcomp's documentation (json.md, nist.md and the others the help "
+                             "names) is installed with it, in")
+        formatter.write(f"  {data_dir('docs')}\n")  # whole, however long: to be copied
+
+
+@click.group("kitcomp", cls=_Kitcomp,
+             context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(package_name="kitcomp")
 def main() -> None:
     """Knowledge-driven robot kitting: ontologies → PDDL → plan → robot commands."""

@@ -67,6 +67,9 @@ def reported(func: F) -> F:
                     warnings.showwarning = _show_warning
                     return func(*args, **kwargs)
             finally:
+                from kitcomp.cli.feedback import flush_warnings
+
+                flush_warnings()  # one line per kind of warning, before any error
                 sys.stdout.flush()  # a closed pipe shows here, not as Python exits
         except BrokenPipeError:
             _silence_stdout()
@@ -202,7 +205,8 @@ def echo_json(doc: Any) -> None:
 
 
 JSON_OPTION = click.option("--json", "as_json", is_flag=True,
-                           help="Print one JSON document (docs/json.md); errors too.")
+                           help="Print one JSON document (its forms: json.md in kitcomp's docs, "
+                                "see kitcomp --help); errors too.")
 
 
 _SHOW_OTHER = warnings.showwarning
@@ -210,11 +214,12 @@ _SHOW_OTHER = warnings.showwarning
 
 def _show_warning(message: Warning | str, category: type[Warning], filename: str, lineno: int,
                   file: Any = None, line: str | None = None) -> None:
-    """kitcomp's own warnings as one line on stderr; any other warning as Python shows it."""
+    """kitcomp's own warnings as lines on stderr, grouped by where they come from (the same
+    check on many objects is one line with a count); any other warning as Python shows it."""
     if issubclass(category, KitcompWarning):
-        from kitcomp.cli.feedback import say
+        from kitcomp.cli.feedback import warning
 
-        say(f"kitcomp: warning: {message}")
+        warning(str(message), (filename, lineno))
     else:
         _SHOW_OTHER(message, category, filename, lineno, file, line)
 
@@ -275,12 +280,12 @@ def mesh_outside() -> bool:
 
 def read_scene_file(path: Path, known_classes: set[str] | None = None) -> Scene:
     """A scene.json or workstation XML file as a Scene; its warnings go to stderr (unless -q)."""
-    from kitcomp.cli.feedback import say
+    from kitcomp.cli.feedback import warning
     from kitcomp.loaders.scene import read_any_scene
 
     snapshot, warnings = read_any_scene(path, known_classes, mesh_outside=mesh_outside())
-    for warning in warnings:
-        say(f"kitcomp: warning: {warning}")
+    for said in warnings:
+        warning(said)
     return snapshot
 
 

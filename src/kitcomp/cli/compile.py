@@ -50,7 +50,7 @@ def compile_command(paths: tuple[Path, ...], init: Path | None, goal: Path | Non
     PATHS: a cell folder (holding init.* and goal.*) and/or ontology files; without
     ontology files the shipped Kitting, SOAP and FMEA ontologies are used. With NIST's SOAP
     files, whose init and goal hold only geometry and data, the problem is derived from them
-    (--explain-init says where each fact came from; see docs/nist.md).
+    (--explain-init says where each fact came from; see nist.md in kitcomp's docs).
 
     \b
       kitcomp compile examples/a2b2c1 -o build/a2b2c1

@@ -55,6 +55,12 @@ def simulate_command(paths: tuple[Path, ...], scene: Path, plan_file: Path | Non
 
     Exit status: 0 simulated, 2 bad input; without --plan, 1 when the goal is proven
     unsolvable, 4 when the planner times out, 5 when it fails.
+
+    \b
+      kitcomp simulate cell --scene cell/scenes/00-initial.json -o run
+      kitcomp simulate cell --scene cell/scenes/00-initial.json --plan plan.txt \\
+          --fail 9:drop -o run
+      kitcomp monitor cell --scenes run --plan run/plan.txt -o report
     """
     import json
 
@@ -148,6 +154,12 @@ def monitor_command(paths: tuple[Path, ...], scenes_dir: Path, plan_file: Path |
     The whole plan is checked against the cell before its first step. The world model is kept
     in OUT/world.sqlite; --resume goes on with it (refused when there is none, when it is
     damaged, or when --plan names another plan: --restart starts over with that plan).
+
+    \b
+      kitcomp monitor cell --scenes cell/runs/part-dropped \\
+          --plan cell/runs/part-dropped/plan.txt --simulate -o out
+      kitcomp monitor cell --scenes snapshots -o out            # plans first
+      kitcomp monitor cell --scenes snapshots -o out --resume   # goes on where it stopped
     """
     import json
 
@@ -223,19 +235,26 @@ def _step_picture(record: StepRecord, knowledge: Knowledge, classes: set[str]
               help="Scene snapshot with the poses of the cell's objects.")
 @click.option("-o", "--out", "out", type=OUTPUT,
               help="Write the CRCL program (XML) here.")
+@click.option("--validate", is_flag=True,
+              help="Validate the program against NIST's CRCL schema (CRCLProgramInstance.xsd, "
+                   "installed with kitcomp).")
 @click.option("--schema", type=click.Path(path_type=Path),
-              help="Validate the program against this CRCL schema (CRCLProgramInstance.xsd).")
+              help="Validate the program against this CRCL schema file instead.")
 @click.option("--ontology", "ontologies", multiple=True, type=click.Path(path_type=Path),
               help="Ontology file (repeatable; default: the shipped ones).")
 @JSON_OPTION
 @MESH_OPTION
 @reported
-def commands_command(plan_file: Path, scene: Path, out: Path | None, schema: Path | None,
-                     ontologies: tuple[Path, ...], as_json: bool) -> None:
+def commands_command(plan_file: Path, scene: Path, out: Path | None, validate: bool,
+                     schema: Path | None, ontologies: tuple[Path, ...], as_json: bool) -> None:
     """Turn a plan (plan.txt or plan.json) into robot commands: a CRCL program.
 
     Each action becomes the motions and gripper or tool-changer commands of its robot primitive
     (soap:hasAction_Primitive), at the poses of the scene.
+
+    \b
+      kitcomp commands plan.txt --scene cell/scenes/00-initial.json
+      kitcomp commands plan.txt --scene cell/workstation.xml -o program.xml --validate
     """
     from kitcomp.execution.commands import describe, plan_commands
     from kitcomp.execution.crcl import program_xml, validate_program
@@ -243,6 +262,10 @@ def commands_command(plan_file: Path, scene: Path, out: Path | None, schema: Pat
     from kitcomp.loaders import load_knowledge
     from kitcomp.planning.plans import read_plan, scene_objects
 
+    if validate and schema is None:
+        from kitcomp.resources import data_dir
+
+        schema = data_dir("schemas") / "crcl" / "CRCLProgramInstance.xsd"
     refuse_overwrite([out] if out is not None else [], plan_file, scene, schema, ontologies)
     knowledge = load_knowledge(ontologies)
     snapshot = read_scene_file(scene, knowledge.class_names())

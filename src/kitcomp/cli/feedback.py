@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Hashable, Iterator
 from contextlib import contextmanager
 from typing import Any
 
@@ -24,6 +24,7 @@ import click
 from kitcomp.progress import Progress, silent
 
 QUIET, VERBOSE, FORCE = "kitcomp.quiet", "kitcomp.verbose", "kitcomp.progress"
+_HELD = "kitcomp.held-warnings"
 
 
 def _meta() -> dict[str, Any]:
@@ -40,6 +41,27 @@ def say(message: str) -> None:
     """An informational line on stderr, unless -q."""
     if not quiet():
         click.echo(message, err=True)
+
+
+def warning(text: str, kind: Hashable | None = None) -> None:
+    """A warning about the input. -v writes each at once; otherwise the warnings of one kind
+    (`kind`: where in kitcomp they come from; by default the text) are held and said on one
+    line when the command ends, the first with a count of the others (`flush_warnings`)."""
+    meta = _meta()
+    if meta.get(QUIET):
+        return
+    if meta.get(VERBOSE) or click.get_current_context(silent=True) is None:
+        click.echo(f"kitcomp: warning: {text}", err=True)
+        return
+    meta.setdefault(_HELD, {}).setdefault(text if kind is None else kind, []).append(text)
+
+
+def flush_warnings() -> None:
+    """Say the held warnings, one line per kind: `kitcomp: warning: FIRST (and 3 more like it;
+    -v shows each)`."""
+    for texts in _meta().pop(_HELD, {}).values():
+        more = f" (and {len(texts) - 1} more like it; -v shows each)" if len(texts) > 1 else ""
+        click.echo(f"kitcomp: warning: {texts[0]}{more}", err=True)
 
 
 def done(message: str) -> None:

@@ -26,7 +26,9 @@ from kitcomp.cli.render import check_lines, diagnosis_lines, literal_text, relat
 @click.argument("scene", type=click.Path(path_type=Path))
 @click.option("--action", "action", metavar='"NAME ARG ..."',
               help="Check this ground action's preconditions (--phase pre) or effects (post).")
-@click.option("--phase", type=click.Choice(["pre", "post"]), default="pre", show_default=True)
+@click.option("--phase", type=click.Choice(["pre", "post"]), default="pre", show_default=True,
+              help="With --action: check its preconditions (pre, before the step) or its "
+                   "effects (post, after it).")
 @click.option("--predicate", "predicates", multiple=True, metavar='"NAME ARG ..."',
               help="Check this predicate (repeatable); prefix 'not ' to expect it false.")
 @click.option("--explain", is_flag=True, help="Say which relations held or failed, with gaps.")
@@ -34,7 +36,8 @@ from kitcomp.cli.render import check_lines, diagnosis_lines, literal_text, relat
 @click.option("--ontology", "ontologies", multiple=True, type=click.Path(path_type=Path),
               help="Ontology file (repeatable; default: the shipped Kitting, SOAP and FMEA).")
 @click.option("--plot", "plot", type=OUTPUT,
-              help="Also draw the scene to this PNG, coloured by the checks.")
+              help="Also draw the scene to this PNG, coloured by the checks (needs the plot "
+                   "extra: pip install 'kitcomp[plot]').")
 @TRUST_OPTION
 @MESH_OPTION
 @reported
@@ -137,7 +140,16 @@ def _checks(ev: Any, action: str | None, phase: str, predicates: tuple[str, ...]
 @MESH_OPTION
 @reported
 def relations_command(scene: Path, only: tuple[str, ...], as_json: bool) -> None:
-    """The raw layer: per-axis RCC8 relations and directions for every ordered pair."""
+    """The raw layer: per-axis RCC8 relations and directions for every ordered pair.
+
+    Each line: the two objects, the RCC8 relation of their extents along x, y and z, and the
+    direction of the first from the second on each axis (+, - or =).
+
+    \b
+      kitcomp relations scene.json
+      kitcomp relations scene.json --object part_a_1 --object kit_a2b2c1
+      kitcomp relations workstation.xml --json
+    """
     from kitcomp.perception.relations import pair_rows
 
     rows = pair_rows(read_scene_file(scene), only)

@@ -63,7 +63,7 @@ if TYPE_CHECKING:
                    "default; fast, names the failed step and condition), unified-planning's, or "
                    "both (they must agree).")
 @click.option("--timeout", type=Seconds(), default=None,
-              help="Seconds the planner may run.")
+              help="Seconds the planner may run (default: no limit).")
 @click.option("-o", "--out", "out", type=OUTPUT,
               help="When solved, also write plan.txt, plan.json, domain.pddl and problem.pddl "
                    "here (and the lifted-domain.pddl and lifted-problem.pddl planned on); "

@@ -8,7 +8,7 @@ from pathlib import Path
 import click
 
 from kitcomp.cli.common import EXIT_FAILED_CHECK, JSON_OPTION, echo_json, reported
-from kitcomp.cli.feedback import done, say
+from kitcomp.cli.feedback import done, warning
 from kitcomp.cli.outputs import OUTPUT, refuse_overwrite
 from kitcomp.errors import LoadError
 from kitcomp.tools.formats import FORMATS, LABEL, SUFFIX
@@ -21,8 +21,9 @@ from kitcomp.tools.formats import FORMATS, LABEL, SUFFIX
               help="Parts in one kit, spread evenly over the part types.")
 @click.option("--kits", type=click.IntRange(1), default=1, show_default=True,
               help="Number of kits to build.")
-@click.option("--stock", type=click.IntRange(0), default=0, show_default=True,
-              help="Minimum parts per parts tray (default: exactly what the kits need).")
+@click.option("--stock", type=click.IntRange(0), default=0,
+              help="Minimum parts per parts tray; 0 (the default) stocks exactly what the kits "
+                   "need.")
 @click.option("--name", default="", help="Cell name (default: from the kit design).")
 @click.option("-o", "--out", "out", type=OUTPUT, required=True,
               help="Folder for init.owl, goal.owl and catalog-v001.xml.")
@@ -30,7 +31,13 @@ from kitcomp.tools.formats import FORMATS, LABEL, SUFFIX
 @reported
 def generate_command(part_types: int, parts_per_kit: int, kits: int, stock: int, name: str,
                      out: Path, as_json: bool) -> None:
-    """Write init and goal files for a generated kitting workcell of any size."""
+    """Write init and goal files for a generated kitting workcell of any size.
+
+    \b
+      kitcomp generate --parts-types 3 --parts-per-kit 6 -o cell
+      kitcomp generate --parts-types 10 --parts-per-kit 50 --kits 20 --stock 100 -o big
+      kitcomp plan big
+    """
     from dataclasses import replace
 
     from kitcomp.tools.generate import spec_for, write_cell
@@ -106,8 +113,8 @@ def convert_command(source: Path, out: Path, to: str | None,
         out = out / (source.stem + SUFFIX[fmt])
     refuse_overwrite([out], source, ontologies)
     text, warnings = convert(source, fmt, ontologies)
-    for warning in warnings:
-        say(f"kitcomp: warning: {warning}")
+    for said in warnings:
+        warning(said)
     written = write_texts(out.parent, {out.name: text})[0]
     if as_json:
         echo_json({"file": str(written), "format": fmt, "source": str(source),

@@ -3,8 +3,8 @@
 A workstation file describes every object with a Name, a PrimaryLocation (a pose location: a
 Point with X/Y/Z, an XAxis and a ZAxis with I/J/K, relative to the object named by RefObjectName)
 and a shape. A file in kitcomp's namespace is validated against schemas/kitting.xsd first; a file
-in another namespace (or none, as the NIST kitting workstation files) is read by the same element
-names without validation, and the reader says so in a warning.
+in no namespace (NIST's kitting workstation files) is read by the same element names without
+validation, as the docs say; one in another namespace too, and the reader says so in a warning.
 
 The file becomes the document a scene.json would hold, which loaders/scene.py then checks and
 places exactly as it does a JSON scene (`scene_from_doc`): the same pose chaining, the same
@@ -113,11 +113,10 @@ def _document(data: bytes, path: Path) -> tuple[dict[str, Any], Locator, tuple[s
     warnings: tuple[str, ...] = ()
     if is_ours(root):
         validate(root, path)
-    else:
-        ns = namespace_of(root)
-        where = f"in namespace {ns}" if ns else "in no namespace"
-        warnings = (f"{path}: root element <{ROOT}> is {where}, not kitcomp's ({KITTING_NS}): "
-                    "read for its objects, poses and shapes by element name, not validated",)
+    elif namespace_of(root):  # no namespace is NIST's own workstation format: said in the docs
+        warnings = (f"{path}: root element <{ROOT}> is in namespace {namespace_of(root)}, not "
+                    f"kitcomp's ({KITTING_NS}) nor none (NIST's): read for its objects, poses "
+                    "and shapes by element name, not validated",)
     reader = _SceneReader(root, path, shipped_model())
     return reader.document(), reader.locate, warnings
 
