@@ -1,20 +1,29 @@
-"""Property: any truncation or byte flip of a shipped input file is refused cleanly or read.
+"""Property: any damage to a shipped input file is refused cleanly or read.
 
 Every input file kitcomp ships (the example cell in OWL and XML, the ontologies, the scenes and
-the workstation file) is cut short at a random place or has random bytes changed, and fed to
-`compile` (ontologies, init and goal files) or `check-predicates` (scenes). The command may
-succeed (a flipped byte in a comment changes nothing) or refuse the file, but only with exit
-status 0, 1 or 2: never an internal error (3) or a signal (a native parser crashing). A
-refusal is one line (warnings aside) with no traceback.
+the workstation file), a plan (text and JSON) and a stored run (the monitor's world model) is
+damaged and fed to the command that reads it: `compile` (ontologies, init and goal files),
+`check-predicates` (scenes), `commands` (plans) or `monitor --resume` (checkpoints). The damage
+is a cut, flipped bytes, a number replaced by a hostile one (NaN, inf, 1e400, a 400-digit
+integer, ...), a name replaced by a hostile one (a PDDL keyword, a type name, non-ASCII, empty,
+10,000 characters) or nesting 300 to 3,000 levels deep inserted in the file's own brackets. The
+command may succeed (a changed comment changes nothing) or refuse the file, but only with exit
+status 0, 1 or 2: never an internal error (3) or a signal (a native parser crashing). A refusal
+is one line (warnings aside) with no traceback.
 
 The commands run in one worker process (tests/fuzzing.py), so that a crash is seen and named.
-Examples are drawn deterministically and their number is bounded, to keep the suite fast.
+Examples are drawn deterministically and their number is bounded, to keep the suite fast;
+KITCOMP_FUZZ_EXAMPLES=N draws N random ones per file instead.
 """
 
 from __future__ import annotations
 
+import json
 import os
+import re
+import shutil
 import signal
+import sqlite3
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -59,6 +68,43 @@ def damaged(draw: st.DrawFn, data: bytes) -> bytes:
     return bytes(changed)
 
 
+NUMBER = re.compile(rb"(?<![\w.])-?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?(?![\w.])")
+NAME = re.compile(rb"(?<![\w#/:.-])[A-Za-z_][A-Za-z0-9_]*(?:[-_][A-Za-z0-9]+)*(?![\w(])")
+HOSTILE_NUMBERS = [b"NaN", b"nan", b"inf", b"-inf", b"Infinity", b"1e400", b"-1e400",
+                   b"1e-400", b"9" * 400, b"-" + b"9" * 400, b"0" * 50 + b"1", b"1e308",
+                   b"-0", b"0x10", b"1_000", b"2.5e+2147483648", b"true", b"null"]
+HOSTILE_NAMES = [b"not", b"and", b"either", b"define", b"forall", b"object", b"KitTray",
+                 b"kit_\xc3\xa4", b"p(a)2", b"", b" ", b"a b", b"x" * 10_000, b"world",
+                 b"-1", b"\"", b"<", b"&amp;", b"]]>", b"?x", b";", b"#"]
+#: Each kind of file: the brackets it nests with (inserted at a random place, deep).
+NESTING = {"json": (b"[", b"]"), "xml": (b"<a>", b"</a>"), "owl": (b"<a>", b"</a>"),
+           "plan": (b"(", b")"), "pddl": (b"(", b")")}
+
+
+@st.composite
+def hostile(draw: st.DrawFn, data: bytes, kind: str) -> bytes:
+    """`data` damaged as above, or one number or name replaced by a hostile one, or nesting
+    of `kind`'s own brackets 300 to 3,000 levels deep inserted somewhere."""
+    how = draw(st.sampled_from(["damage", "number", "name", "nesting"]))
+    if how == "damage":
+        return draw(damaged(data))
+    if how == "nesting":
+        at = draw(st.integers(0, len(data)))
+        opening, closing = NESTING[kind]
+        levels = draw(st.sampled_from([300, 1_000, 3_000]))
+        return data[:at] + opening * levels + closing * levels + data[at:]
+    pattern, choices = (NUMBER, HOSTILE_NUMBERS) if how == "number" else (NAME, HOSTILE_NAMES)
+    found = list(pattern.finditer(data))
+    if not found:
+        return draw(damaged(data))
+    hit = found[draw(st.integers(0, len(found) - 1))]
+    return data[:hit.start()] + draw(st.sampled_from(choices)) + data[hit.end():]
+
+
+def _kind(path: Path) -> str:
+    return {".json": "json", ".xml": "xml", ".owl": "owl", ".txt": "plan"}[path.suffix]
+
+
 def _clean(code: int, stderr: str, file: Path) -> None:
     assert code in (0, 1, 2), f"{file.name}: exit status {code}; stderr: {stderr!r}"
     assert "Traceback" not in stderr and "internal error" not in stderr, stderr
@@ -84,7 +130,7 @@ def test_compile_survives_damaged_input(file: Path, worker: Worker, tmp_path: Pa
     original = file.read_bytes()
 
     @FUZZ
-    @given(damaged(original))
+    @given(hostile(original, _kind(file)))
     def case(data: bytes) -> None:
         copy = tmp_path / f"damaged{file.suffix}"
         copy.write_bytes(data)
@@ -105,7 +151,7 @@ def test_check_predicates_survives_damaged_input(file: Path, worker: Worker,
     original = file.read_bytes()
 
     @settings(FUZZ, max_examples=SOAK or 8)
-    @given(damaged(original))
+    @given(hostile(original, _kind(file)))
     def case(data: bytes) -> None:
         copy = tmp_path / f"damaged{file.suffix}"
         copy.write_bytes(data)
@@ -113,6 +159,110 @@ def test_check_predicates_survives_damaged_input(file: Path, worker: Worker,
         _clean(outcome.code, outcome.stderr, file)
 
     case()
+
+
+PLAN = EXAMPLE / "runs" / "part-dropped" / "plan.txt"
+PLAN_FILES = {"plan.txt": PLAN.read_bytes(),
+              "plan.json": json.dumps({"status": "solved", "plan": [
+                  {"action": s.split()[1].lstrip("("),
+                   "args": s.rstrip(")\n").split()[2:]}
+                  for s in PLAN.read_text(encoding="utf-8").splitlines() if s.strip()]},
+                  indent=1).encode()}
+
+
+@pytest.mark.parametrize("name", sorted(PLAN_FILES))
+def test_commands_survives_a_damaged_plan(name: str, worker: Worker, tmp_path: Path) -> None:
+    original = PLAN_FILES[name]
+
+    @settings(FUZZ, max_examples=SOAK or 15)
+    @given(hostile(original, "json" if name.endswith(".json") else "plan"))
+    def case(data: bytes) -> None:
+        copy = tmp_path / name
+        copy.write_bytes(data)
+        out = tmp_path / "program.xml"
+        outcome = worker.run(["commands", copy, "--scene", EXAMPLE / "scenes" / "00-initial.json",
+                              "-o", out])
+        _clean(outcome.code, outcome.stderr, copy)
+        if outcome.code == 2:
+            assert not out.exists()
+        out.unlink(missing_ok=True)
+
+    case()
+
+
+@pytest.fixture(scope="module")
+def stopped_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, bytes]:
+    """A monitored run stopped after step 4 (its snapshots ran out): the snapshots, and the
+    world model it left."""
+    from click.testing import CliRunner
+
+    from kitcomp.cli import main
+
+    root = tmp_path_factory.mktemp("stopped")
+    scenes = root / "scenes"
+    scenes.mkdir()
+    for snapshot in sorted((EXAMPLE / "runs" / "part-dropped").glob("*.json"))[:5]:
+        shutil.copy(snapshot, scenes)
+    out = root / "out"
+    result = CliRunner().invoke(main, ["monitor", str(EXAMPLE), "--scenes", str(scenes),
+                                       "--plan", str(PLAN), "-o", str(out)])
+    assert result.exit_code == 1, result.stderr
+    return scenes, (out / "world.sqlite").read_bytes()
+
+
+def _documents(db: bytes, folder: Path) -> Iterator[tuple[str, int, str]]:
+    path = folder / "read.sqlite"
+    path.write_bytes(db)
+    with sqlite3.connect(path) as con:
+        for table in ("checkpoint", "step"):
+            for seq, doc in con.execute(f"SELECT seq, doc FROM {table}"):
+                yield table, seq, doc
+    con.close()
+
+
+@pytest.mark.parametrize("how", ["documents", "bytes"])
+def test_resume_survives_a_damaged_world_model(how: str, stopped_run: tuple[Path, bytes],
+                                               worker: Worker, tmp_path: Path) -> None:
+    """The stored checkpoints and step records with hostile numbers, names and nesting; or the
+    SQLite file itself damaged. `--resume` goes on or refuses in one line, and a file whose
+    pages SQLite's integrity check finds damaged is always refused."""
+    scenes, db = stopped_run
+    docs = list(_documents(db, tmp_path))
+
+    @settings(FUZZ, max_examples=SOAK or 12)
+    @given(st.data())
+    def case(data: st.DataObject) -> None:
+        out = tmp_path / "out"
+        out.mkdir(exist_ok=True)
+        world = out / "world.sqlite"
+        if how == "bytes":
+            world.write_bytes(data.draw(damaged(db)))
+        else:
+            table, seq, doc = data.draw(st.sampled_from(docs))
+            world.write_bytes(db)
+            changed = data.draw(hostile(doc.encode(), "json")).decode("utf-8", "replace")
+            with sqlite3.connect(world) as con:
+                con.execute(f"UPDATE {table} SET doc = ? WHERE seq = ?", (changed, seq))
+            con.close()
+        sound = _integrity(world)
+        outcome = worker.run(["monitor", EXAMPLE, "--scenes", scenes, "--resume", "-o", out])
+        _clean(outcome.code, outcome.stderr, world)
+        if not sound:
+            assert outcome.code == 2, outcome.stderr
+        shutil.rmtree(out)
+
+    case()
+
+
+def _integrity(path: Path) -> bool:
+    """Whether SQLite reads `path` and finds its pages sound."""
+    try:
+        with sqlite3.connect(path) as con:
+            sound = [r[0] for r in con.execute("PRAGMA integrity_check")] == ["ok"]
+        con.close()
+        return sound
+    except sqlite3.DatabaseError:
+        return False
 
 
 def test_the_worker_sees_a_crash() -> None:
