@@ -308,3 +308,15 @@ def test_a_bad_literal_in_rdfxml_names_its_line_and_individual(tmp_path: Path) -
     refused(invoke(["compile", "--init", init, "--goal", GOAL, "-o", out]), init,
             line_of(init, ">four<"), BAD_LITERAL)
     nothing_in(out)
+
+
+def test_a_non_ascii_iri_prefix_in_owlxml_is_refused_not_a_panic(tmp_path: Path) -> None:
+    """py-horned-owl panicked (a Rust backtrace on stderr, the process ended by an exception
+    no handler expects) on an IRI whose part before ':' holds a non-ASCII character."""
+    init = tmp_path / "init.owl"
+    text = (EXAMPLE / "init.owl").read_text(encoding="utf-8")
+    init.write_text(text.replace('datatypeIRI="http:', 'datatypeIRI="kit_\u00e4:', 1), "utf-8")
+    refused(run(["compile", "--init", init, "--goal", GOAL, "-o", tmp_path / "out"]), init,
+            line_of(init, "kit_\u00e4:"),
+            ("the IRI prefix 'kit_\u00e4' holds a character that is not ASCII",))
+    nothing_in(tmp_path / "out")

@@ -24,6 +24,7 @@ def to_rdfxml(data: bytes, syntax: str, source: str) -> bytes:
         if malformed:
             raise LoadError(malformed, source)
         _check_prefixes(data, source)
+        _check_curies(data, source)
     else:
         text = tolerate_ofn_quirks(text, source)
     try:
@@ -31,6 +32,25 @@ def to_rdfxml(data: bytes, syntax: str, source: str) -> bytes:
         return onto.save_to_string("owl").encode("utf-8")
     except Exception as e:  # the parser raises ValueError or its own error kinds
         raise LoadError(_message(str(e), data, syntax), source) from None
+    except BaseException as e:  # a panic of the Rust reader (pyo3's PanicException)
+        if type(e).__name__ != "PanicException":
+            raise
+        raise LoadError(f"not valid {_LABEL[syntax]}: py-horned-owl's reader failed on it",
+                        source) from None
+
+
+#: An IRI attribute whose part before the first ':' holds a non-ASCII character: py-horned-owl
+#: takes it for a prefix and panics cutting it inside the character (no IRI scheme has one).
+_ODD_CURIE = re.compile(rb'IRI="([^":]*[\x80-\xff][^":]*):')
+
+
+def _check_curies(data: bytes, source: str) -> None:
+    odd = _ODD_CURIE.search(data)
+    if odd is not None:
+        prefix = odd.group(1).decode("utf-8", errors="replace")
+        raise LoadError(f"{place(data, odd.start(1))}: not valid OWL/XML: the IRI prefix "
+                        f"{prefix!r} holds a character that is not ASCII (py-horned-owl "
+                        "cannot read it)", source)
 
 
 def _message(text: str, data: bytes, syntax: str) -> str:
