@@ -38,15 +38,17 @@ def quiet() -> bool:
 
 
 def say(message: str) -> None:
-    """An informational line on stderr, unless -q."""
+    """An informational line on stderr, unless -q (after the warnings held so far)."""
     if not quiet():
+        flush_warnings()
         click.echo(message, err=True)
 
 
 def warning(text: str, kind: Hashable | None = None) -> None:
     """A warning about the input. -v writes each at once; otherwise the warnings of one kind
     (`kind`: where in kitcomp they come from; by default the text) are held and said on one
-    line when the command ends, the first with a count of the others (`flush_warnings`)."""
+    line, the first with a count of the others, before the command's next line on stderr or
+    when it ends (`flush_warnings`)."""
     meta = _meta()
     if meta.get(QUIET):
         return
