@@ -189,6 +189,11 @@ TAMPERED: dict[str, tuple[Callable[[Path], None], str]] = {
     "blob": (lambda p: _in_db(p, lambda db: db.execute(
         "UPDATE checkpoint SET doc = X'7B7D' WHERE seq = (SELECT MAX(seq) FROM checkpoint)")),
         "its document is bytes, not JSON text"),
+    "deep": (lambda p: _in_db(p, lambda db: _last_checkpoint(
+        db, lambda d: json.dumps({**d, "message": "x"}).replace('"x"', "[" * 3000 + "]" * 3000))),
+        "its JSON is nested too deeply"),
+    "value text": (lambda p: _in_db(p, lambda db: _last_checkpoint(db, _value('"lots"'))),
+                   "is not a function term and a number"),
     "record decision": (lambda p: _in_db(p, lambda db: _record(db, 2, "decision", "bogus")),
                         "step record 2"),
     "record number": (lambda p: _in_db(p, lambda db: _record(db, 3, "number", 1)),
@@ -233,3 +238,25 @@ def test_resume_refuses_a_damaged_world_model(name: str, stopped: tuple[Path, Pa
     before = {p.name: p.read_bytes() for p in out.iterdir()}
     refused(_resume(scenes, out), out / "world.sqlite", None, (words,))
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+
+
+def test_resume_reads_an_exact_decimal_stored_as_text(stopped: tuple[Path, Path]) -> None:
+    """A value the state writes as an exact decimal ("0.5") is one the monitor wrote."""
+    scenes, out = stopped
+    _in_db(out / "world.sqlite", lambda db: _last_checkpoint(db, _value('"0.5"')))
+    again = _resume(scenes, out)
+    assert again.exit_code == 1, again.stderr
+    assert "no snapshot after step 5" in again.stdout
+
+
+@pytest.mark.parametrize("command", ["commands", "simulate", "monitor"])
+def test_a_plan_json_nested_too_deeply_is_refused(command: str, tmp_path: Path) -> None:
+    """Found by the fuzz: a plan.json nested 3,000 deep was a RecursionError (exit 3)."""
+    plan = tmp_path / "plan.json"
+    plan.write_text('{"plan": [' + "[" * 3000 + "]" * 3000 + "]}", encoding="utf-8")
+    out = tmp_path / "out"
+    argv = {"commands": ["commands", plan, "--scene", SCENE, "-o", out / "program.xml"],
+            "simulate": ["simulate", EXAMPLE, "--scene", SCENE, "--plan", plan, "-o", out],
+            "monitor": ["monitor", EXAMPLE, "--scenes", RUN, "--plan", plan, "-o", out]}[command]
+    refused(invoke(argv), plan, None, ("nested too deeply",))
+    nothing_in(out)

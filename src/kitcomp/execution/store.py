@@ -13,6 +13,7 @@ from __future__ import annotations
 import functools
 import json
 import math
+import re
 import sqlite3
 from collections.abc import Callable
 from contextlib import closing
@@ -167,7 +168,10 @@ def _document(doc: Any, kind: str) -> Any:
     ValueError (or TypeError) saying what is wrong."""
     if not isinstance(doc, str):
         raise TypeError(f"its document is {type(doc).__name__}, not JSON text")
-    value = json.loads(doc, parse_constant=_no_constant, parse_float=_finite)
+    try:
+        value = json.loads(doc, parse_constant=_no_constant, parse_float=_finite)
+    except RecursionError:
+        raise ValueError("its JSON is nested too deeply") from None
     fastjsonschema = _fastjsonschema()
     try:
         _validator(kind)(value)
@@ -220,6 +224,10 @@ def _validator(kind: str) -> Callable[[Any], Any]:
     return check
 
 
+#: A value the state writes as text: an exact decimal ("0.3").
+_DECIMAL = re.compile(r"-?\d+(?:\.\d+)?")
+
+
 def _checkpoint(doc: dict[str, Any], steps: int) -> Checkpoint:
     """The checkpoint of a schema-checked document: what the schema cannot say is checked here
     (the step index within the plan, the snapshot within the steps run, finite values)."""
@@ -231,7 +239,8 @@ def _checkpoint(doc: dict[str, Any], steps: int) -> Checkpoint:
         raise ValueError(f"snapshot number {scene!r} is not a snapshot of the {steps} steps run")
     for value in doc["state"]["values"]:
         *term, number = value
-        if not all(isinstance(t, str) for t in term) or isinstance(number, (str, bool)):
+        if not all(isinstance(t, str) for t in term) or isinstance(number, bool) or (
+                isinstance(number, str) and not _DECIMAL.fullmatch(number)):
             raise TypeError(f"value {value!r} is not a function term and a number")
         try:
             finite = math.isfinite(float(number))

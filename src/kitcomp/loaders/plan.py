@@ -19,6 +19,8 @@ def plan_json_steps(text: str, path: str) -> tuple[PlanStep, ...]:
                       for s in doc["plan"])
     except json.JSONDecodeError as e:
         raise LoadError(f"line {e.lineno}: not valid JSON ({e.msg})", path) from None
+    except RecursionError:
+        raise LoadError("not valid JSON: nested too deeply", path) from None
     except (KeyError, TypeError, ValueError):
         raise LoadError('not a plan: expected {"plan": [{"action": ..., "args": [...]}]}',
                         path) from None
