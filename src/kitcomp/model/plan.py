@@ -13,6 +13,8 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Literal, TextIO
 
+from kitcomp.model.reason import Reason
+
 Status = Literal["solved", "unsolvable", "timeout", "error"]
 #: The one status enum of plans and monitored runs (docs/json.md). A plan is "solved",
 #: "unsolvable", "timeout" or "error"; a run ends "goal-reached", "goal-not-reached" (the plan
@@ -54,6 +56,8 @@ class PlanResult:
     seconds (read-only). `configuration` is the planner configuration that was run. `validator`
     names the validator that checked the plan ("kitcomp", "unified-planning" or "both"), and
     `strategy` how the problem was planned ("whole", or "per-kit": one kit after the other).
+    `reason` says why an "unsolvable" problem has no plan, when a reason was found
+    (kitcomp.planning.reasons).
     """
 
     status: Status
@@ -64,10 +68,13 @@ class PlanResult:
     message: str = ""
     validator: str = ""
     strategy: str = "whole"
+    reason: Reason | None = None
 
     def __post_init__(self) -> None:
         if self.status not in STATUSES:
             raise ValueError(f"unknown plan status {self.status!r}")
+        if self.reason is not None and self.status != "unsolvable":
+            raise ValueError(f"a {self.status} result carries no reason for being unsolvable")
         object.__setattr__(self, "steps", tuple(self.steps))
         if self.status != "solved" and self.steps:
             raise ValueError(f"a {self.status} result carries no plan")
@@ -99,8 +106,8 @@ class PlanResult:
 
     def to_json(self) -> dict[str, object]:
         """A JSON-ready dict: status, plan (steps as {action, args}), planner, configuration,
-        strategy, validator, times (seconds, with their "total") and message: the contract of
-        schemas/plan.schema.json (docs/json.md)."""
+        strategy, validator, times (seconds, with their "total"), message and reason (why it is
+        unsolvable, as data, or null): the contract of schemas/plan.schema.json (docs/json.md)."""
         times = {key: round(value, 6) for key, value in self.times.items()}
         times["total"] = round(sum(self.times.values()), 6)
         return {
@@ -112,4 +119,5 @@ class PlanResult:
             "validator": self.validator,
             "times": times,
             "message": self.message,
+            "reason": self.reason.to_json() if self.reason is not None else None,
         }

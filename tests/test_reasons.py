@@ -1,0 +1,185 @@
+"""Why a problem has no plan (kitcomp.planning.reasons): the capacity slip, a goal no action can
+reach, NIST's a2b2c1 problem, shared supplies; and no reason for any problem that has a plan."""
+
+from __future__ import annotations
+
+import re
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+
+import kitcomp
+from kitcomp.model import Atom, Compiled, FunctionTerm, Literal
+from kitcomp.model.reason import Bound, Unreachable
+from kitcomp.planning.files import read_first
+from kitcomp.planning.lifted import abstraction
+from kitcomp.planning.reasons import explain_unsolvable
+from kitcomp.resources import data_dir, examples
+from kitcomp.tools.generate import spec_for, write_cell
+
+from .conftest import EXAMPLE, ROOT
+from .random_models import random_model, solvable
+
+NIST = ROOT / "tests" / "data" / "nist"
+CAPACITY = r'(capacity-kit\.{kit}\.{tray}"/><Literal[^>]*>)\d+<'
+
+
+def with_part_d(out: Path, parts: int = 4, asked: int = 6) -> Path:
+    """examples/a2b2c1 with a fourth parts tray, part_d_tray, holding `parts` parts of
+    sku_part_d, and a kit design asking `asked` of them."""
+    out.mkdir(parents=True)
+    for name in ("init.owl", "goal.owl"):
+        lines = (EXAMPLE / name).read_text(encoding="utf-8").splitlines()
+        end = lines.index("</Ontology>")
+        extra = []
+        for line in lines:
+            if "part_c" not in line:
+                continue
+            number = re.search(r"part_c_(\d+)", line)
+            if number and int(number.group(1)) > parts:
+                continue
+            extra.append(line.replace("part_c", "part_d"))
+        extra = [re.sub(CAPACITY.format(kit="kit_a2b2c1", tray="part_d_tray"), rf"\g<1>{asked}<",
+                        re.sub(r"(quantity-partstray\.part_d_tray\"/><Literal[^>]*>)\d+<",
+                               rf"\g<1>{parts}<", line)) for line in extra]
+        lines[end:end] = extra
+        (out / name).write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return out
+
+
+def test_the_capacity_slip_names_the_kit_the_tray_and_both_numbers(tmp_path: Path) -> None:
+    model = kitcomp.load(with_part_d(tmp_path / "cell"))
+    assert model.problem.object_type("part_d_4") == "Part"
+    reason = explain_unsolvable(model)
+    assert isinstance(reason, Bound)
+    assert reason.text().startswith(
+        "capacity-kit kit_a2b2c1 part_d_tray is 6; quantity-kit kit_a2b2c1 part_d_tray can "
+        "reach at most 4: put-part adds 1 for each (part-location-robot ?part robot_1) it uses "
+        "up, take-part makes that hold once for each (part-location-partstray ?part "
+        "part_d_tray), and the init has 4 (part_d_1, part_d_2, part_d_3, part_d_4)")
+    assert (reason.needed, reason.reachable, reason.rising) == (6, 4, True)
+    assert reason.terms == (FunctionTerm("quantity-kit", ("kit_a2b2c1", "part_d_tray")),)
+    assert reason.target_terms == (FunctionTerm("capacity-kit", ("kit_a2b2c1", "part_d_tray")),)
+    assert [u.action for u in reason.limit] == ["put-part", "take-part"]
+    assert reason.objects == ("part_d_1", "part_d_2", "part_d_3", "part_d_4")
+    doc = reason.to_json()
+    assert (doc["kind"], doc["needed"], doc["reachable"], doc["supply"]) == ("bound", 6, 4, 4)
+    assert doc["limit"][1] == {"action": "take-part", "initially": 4,
+                               "uses": "(part-location-partstray ?part part_d_tray)"}
+
+
+def test_as_many_as_the_tray_holds_is_no_slip(tmp_path: Path) -> None:
+    assert explain_unsolvable(kitcomp.load(with_part_d(tmp_path / "cell", 4, 4))) is None
+
+
+def test_a_goal_no_action_can_reach_names_its_missing_support() -> None:
+    model = kitcomp.load(EXAMPLE)
+    gone = Atom("endeffector-type-kit", ("tray_gripper", "kit_a2b2c1"))
+    model = replace(model, problem=replace(model.problem, init=tuple(
+        a for a in model.problem.init if a != gone)))
+    reason = explain_unsolvable(model)
+    assert isinstance(reason, Unreachable)
+    assert reason.goal == Literal(Atom("kit-location-lbwk", ("kit_a2b2c1",
+                                                            "finished_kit_receiver")))
+    assert [(n.action, n.condition.text() if n.condition else None) for n in reason.chain] == [
+        ("put-kit", "(kit-location-robot kit_a2b2c1 ?robot)"),
+        ("take-kit", "(endeffector-type-kit ?endeffector kit_a2b2c1)")]
+    assert reason.end == "absent"
+    assert reason.text() == (
+        "(kit-location-lbwk kit_a2b2c1 finished_kit_receiver) can never hold: put-kit would "
+        "make it hold but needs (kit-location-robot kit_a2b2c1 ?robot); take-kit would make "
+        "that hold but needs (endeffector-type-kit ?endeffector kit_a2b2c1), which no action "
+        "makes hold and the init does not state")
+
+
+def test_nists_a2b2c1_problem_is_explained() -> None:
+    files = read_first(NIST / "domain-fluents.pddl", NIST / "problem-fluents-a2b2c1.pddl")
+    assert files.model is not None
+    reason = explain_unsolvable(files.model)
+    assert isinstance(reason, Unreachable)
+    assert reason.goal.text() == ("(= (quantity-kit kit_a2b2c1 part_a_tray) "
+                                  "(capacity-kit kit_a2b2c1 part_a_tray))")
+    assert [s.text() for s in reason.spans] == [
+        "(quantity-kit kit_a2b2c1 part_a_tray) is always 0",
+        "(capacity-kit kit_a2b2c1 part_a_tray) is always 2"]
+    assert reason.moves == FunctionTerm("quantity-kit", ("kit_a2b2c1", "part_a_tray"))
+    last = reason.chain[-1]
+    assert (last.action, last.condition, reason.end) == (
+        "take-part", Literal(Atom("partstray-has-part", ("?partstray", "?part"))), "absent")
+    assert "which no action makes hold and the init does not state" in reason.text()
+
+
+def _generated(tmp_path: Path, part_types: int, per_kit: int, kits: int) -> Path:
+    cell = tmp_path / f"cell_{part_types}_{per_kit}_{kits}"
+    write_cell(spec_for(part_types, per_kit, kits), cell)
+    return cell
+
+
+def test_kits_asking_more_than_their_shared_tray_holds(tmp_path: Path) -> None:
+    """Each of 3 kits alone could get its 2 parts A (the tray holds 6); asking 3 for one kit
+    asks 7 of the tray in all."""
+    cell = _generated(tmp_path, 2, 4, 3)
+    init = cell / "init.owl"
+    text, n = re.subn(CAPACITY.format(kit="kit_a2b2_2", tray="part_a_tray"), r"\g<1>3<",
+                      init.read_text(encoding="utf-8"))
+    assert n == 1
+    init.write_text(text, encoding="utf-8")
+    reason = explain_unsolvable(kitcomp.load(cell))
+    assert isinstance(reason, Bound)
+    assert (reason.needed, reason.reachable, reason.supply) == (7, 6, 6)
+    assert [t.args for t in reason.terms] == [(f"kit_a2b2_{i}", "part_a_tray")
+                                              for i in (1, 2, 3)]
+    assert reason.text().startswith(
+        "capacity-kit ?kit part_a_tray asks 7 in all over 3 Kits (2 each, 3 for kit_a2b2_2); "
+        "quantity-kit ?kit part_a_tray can rise by at most 6 in all: put-part adds 1")
+
+
+def _solvable_cells(tmp_path: Path) -> list[tuple[str, Compiled]]:
+    cells = [(name, kitcomp.load(data_dir("examples") / name)) for name in examples()]
+    cells.append(("a2b2c1 xml", kitcomp.load(init=EXAMPLE / "xml" / "init.xml",
+                                              goal=EXAMPLE / "xml" / "goal.xml")))
+    soap = [NIST / "soapClasses.owl", NIST / "soapInstances.owl",
+            NIST / "kittingWorkstationClasses.owl"]
+    cells.append(("nist init1", kitcomp.load(ontologies=soap,
+                                              init=NIST / "kittingInstancesInit1.owl",
+                                              goal=NIST / "kittingInstancesGoal1.owl")))
+    for size in ((3, 6, 1), (5, 50, 2), (5, 10, 6), (1, 1, 1), (26, 26, 1)):
+        cells.append((f"generated {size}", kitcomp.load(_generated(tmp_path, *size))))
+    cells.append(("as many as held", kitcomp.load(with_part_d(tmp_path / "d", 4, 4))))
+    return cells
+
+
+def test_no_reason_for_any_cell_that_has_a_plan(tmp_path: Path) -> None:
+    """Every shipped and generated cell has a plan (the planning tests find them): neither it
+    nor its lifted (counted) formulation gets a reason."""
+    for name, model in _solvable_cells(tmp_path):
+        assert explain_unsolvable(model) is None, name
+        assert explain_unsolvable(abstraction(model).lifted) is None, f"{name}, lifted"
+
+
+@pytest.mark.parametrize("counting", [False, True])
+def test_never_a_reason_where_a_search_finds_a_plan(counting: bool) -> None:
+    """Random models decided by a complete search: every one with a plan gets no reason, and
+    the reasons found (on models the search proves unsolvable) are many."""
+    found = {True: 0, False: 0}
+    for seed in range(150):
+        model = random_model(seed, counting)
+        reason = explain_unsolvable(model)
+        verdict = solvable(model)
+        if verdict:
+            assert reason is None, (seed, reason.text() if reason else "")
+        elif verdict is False:
+            found[reason is not None] += 1
+        if reason is not None:
+            assert reason.text() and reason.to_json()["text"] == reason.text()
+    assert found[True] > 2 * found[False]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("counting", [False, True])
+def test_never_a_reason_where_a_search_finds_a_plan_many(counting: bool) -> None:
+    for seed in range(150, 2150):
+        model = random_model(seed, counting)
+        if solvable(model):
+            assert explain_unsolvable(model) is None, seed
