@@ -55,9 +55,11 @@ def test_nists_hand_written_problem_is_truly_unsolvable_and_says_why() -> None:
     assert (f"kitcomp: warning: {NIST / 'domain-fluents.pddl'}: requirements "
             ":derived-predicates, :action-costs are declared but not used (no derived "
             "predicate, no action cost); dropped before unified-planning reads the file") in lines
-    assert lines[-1].startswith("kitcomp: unsolvable: ")
-    assert ("take-part needs partstray-has-part, which no action adds and the init does not "
-            "state") in lines[-1]
+    assert lines[-1].startswith("kitcomp: unsolvable: no plan exists: (= (quantity-kit "
+                                "kit_a2b2c1 part_a_tray) (capacity-kit kit_a2b2c1 part_a_tray)) "
+                                "can never hold")
+    assert ("take-part would make that hold but needs (partstray-has-part ?partstray ?part), "
+            "which no action makes hold and the init does not state") in lines[-1]
 
 
 def _spare_box_problem(tmp_path: Path) -> Path:

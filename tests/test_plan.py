@@ -6,14 +6,15 @@ import json
 import re
 import subprocess
 import sys
-from dataclasses import FrozenInstanceError
+from dataclasses import FrozenInstanceError, replace
 from pathlib import Path
 
 import pytest
 
 import kitcomp
 from kitcomp.errors import PlanningError
-from kitcomp.model import Compiled, PlanResult, PlanStep
+from kitcomp.model import Atom, Compiled, Literal, PlanResult, PlanStep
+from kitcomp.model.soap import condition_key
 from kitcomp.planning import ENHSP_DEFAULT, ENHSP_PRESETS, check_java, plan, plan_pddl, validate
 from kitcomp.planning.enhsp import read_verdict
 from kitcomp.tools.generate import spec_for, write_cell
@@ -206,13 +207,12 @@ def test_planner_plan_that_does_not_validate_is_an_error(
 
 
 @needs_java
-def test_unsolvable_goal(example_copy: Path) -> None:
-    init = example_copy / "init.owl"
-    text, n = re.subn(r'(init\.capacity-kit\.kit_a2b2c1\.part_c_tray"/>'
-                      r'<Literal[^>]*>)1(</Literal>)', r"\g<1>9\2", init.read_text())
-    assert n == 1
-    init.write_text(text)
-    model = kitcomp.load(example_copy)
+def test_unsolvable_goal(a2b2c1: Compiled) -> None:
+    """The kit tray must become the kit and stay in its box: no relaxed reason or count says
+    so (kitcomp.planning.reasons finds none), ENHSP's search proves it."""
+    stays = Literal(Atom("kittray-location-lbwekt", ("kit_tray_1", "empty_kit_tray_supply")))
+    model = replace(a2b2c1, problem=replace(a2b2c1.problem, goal=tuple(
+        sorted((*a2b2c1.problem.goal, stays), key=condition_key))))
     result = plan(model, formulation="faithful")
     assert result.status == "unsolvable", result.message
     assert result.message == "ENHSP: Problem unsolvable"
@@ -237,7 +237,11 @@ def test_unreachable_goal_found_before_search(tmp_path: Path, a2b2c1: Compiled) 
         "    (endeffector-type-kit tray_gripper kit_a2b2c1)\n", ""))
     result = plan_pddl(domain, problem)
     assert result.status == "unsolvable"
-    assert "Unsolvable by AIBR" in result.message
+    assert result.reason is not None and result.times["plan"] == 0  # ENHSP was not run
+    assert result.message.startswith("no plan exists: (kit-location-lbwk kit_a2b2c1 "
+                                     "finished_kit_receiver) can never hold")
+    assert "needs (endeffector-type-kit ?endeffector kit_a2b2c1), which no action" in (
+        result.message)
 
 
 @needs_java

@@ -179,8 +179,11 @@ def _refuse_cell_options(ctx: click.Context) -> None:
 
 def _plan_summary(result: PlanResult) -> str:
     t = result.times
-    timing = ", ".join(f"{k} {t[k]:.2f} s" for k in ("compile", "plan", "validate") if t.get(k))
+    timing = ", ".join(f"{k} {t[k]:.2f} s" for k in ("compile", "explain", "plan", "validate")
+                       if t.get(k))
     config = f" {result.configuration}" if result.configuration else ""
+    if result.reason is not None and not t.get("plan"):
+        return f"kitcomp: {result.status}: {result.message} (proven before planning; {timing})"
     if result.status == "solved":
         way = ", planned per kit" if result.strategy == "per-kit" else ""
         head = f"solved: {len(result.steps)} steps{way}, validated by {result.validator}"

@@ -45,10 +45,11 @@ from kitcomp.planning.files import (
     PddlFiles,
     model_of,
     read_first,
+    readable,
     texts_for_up,
-    unsolvable_reason,
 )
 from kitcomp.planning.lifted import Abstraction, BindError, abstraction, bind
+from kitcomp.planning.reasons import proven_unsolvable
 from kitcomp.progress import Progress, reported, silent
 
 __all__ = ["DEFAULT_VALIDATOR", "ENHSP_DEFAULT", "ENHSP_LIFTED_DEFAULT", "ENHSP_PRESETS",
@@ -325,8 +326,6 @@ def plan(
     chosen = refusals.validator_for_model(model, _check_validator(validator))
     result = _plan(model, planner, configuration, timeout, formulation, chosen, strategy,
                    progress)
-    if result.status == "unsolvable" and refusals.unsolvable_reason(model):
-        result = replace(result, message=f"{result.message}; {refusals.unsolvable_reason(model)}")
     return result if result.validator else replace(result, validator=chosen)
 
 
@@ -344,6 +343,8 @@ def _plan(model: Compiled, planner: str, configuration: str | None, timeout: flo
     default = ENHSP_DEFAULT if formulation == "faithful" else ENHSP_LIFTED_DEFAULT
     run = _Run(planner, configuration, timeout, default, validator)  # checks the configuration
     run.progress = progress
+    if (proven := proven_unsolvable(model, planner, validator, times)) is not None:
+        return proven
     if validator in ("kitcomp", "both"):
         run.read = own_validator.ReadBack(model)
     if formulation == "lifted":
@@ -396,6 +397,9 @@ def plan_pddl(
                                          (str(files.domain), str(files.problem)))
         validator = refusals.validator_for_problem(problem, validator)
     times = {"parse": time.perf_counter() - started}
+    read = readable(files)
+    if (proven := proven_unsolvable(read, planner, validator, times)) is not None:
+        return proven
     if run.config is not None:
         verdict, label = enhsp.solve(files.domain.resolve(), files.problem.resolve(),
                                      run.config, run.left())
@@ -403,8 +407,6 @@ def plan_pddl(
         verdict, label = engine.solve(problem, planner, run.params, run.left()), run.label()
     times["plan"] = verdict.seconds
     message = run.said(verdict.message)
-    if verdict.status == "unsolvable":
-        message = "; ".join(filter(None, (message, unsolvable_reason(files))))
     if verdict.status != "solved":
         return PlanResult(verdict.status, (), planner, label, times, message,
                           validator=validator)

@@ -2,7 +2,8 @@
 
 Bad PDDL is bad input: ENHSP would report it as a planner error (or crash on deep nesting), so
 the files are read first, and an error names the file, the line and the column. kitcomp's own
-reading (kitcomp.pddl.read) is kept for its validator and for saying why a problem has no plan;
+reading (kitcomp.pddl.read) is kept for its validator and for saying why a problem has no plan
+(kitcomp.planning.reasons);
 unified-planning gets the texts with the requirements they declare and do not use dropped.
 """
 
@@ -16,7 +17,6 @@ from kitcomp.loaders.depth import check_depth
 from kitcomp.loaders.sniff import read_text
 from kitcomp.model import Compiled
 from kitcomp.pddl.requirements import drop_unused_requirements, unused_reason
-from kitcomp.planning.refusals import unsolvable_reason as reason
 
 
 @dataclass(frozen=True)
@@ -69,10 +69,10 @@ def model_of(files: PddlFiles) -> Compiled:
                      problem_where=str(files.problem))
 
 
-def unsolvable_reason(files: PddlFiles) -> str:
-    """'' or the facts an action or the goal needs that no action adds and the init lacks."""
+def readable(files: PddlFiles) -> Compiled | None:
+    """kitcomp's reading of the files, or None when kitcomp's reader does not read them (and
+    unified-planning alone was asked to)."""
     try:
-        model = model_of(files)
-    except KitcompError:  # files kitcomp's reader does not read: nothing more to say
-        return ""
-    return reason(model)
+        return model_of(files)
+    except KitcompError:
+        return None

@@ -44,10 +44,13 @@ def may_hold(facts: Facts, goal: Literal | Comparison) -> bool:
     return allowed(facts, goal)
 
 
-def proven_unsolvable(model: Compiled, planner: str, validator: str,
+def proven_unsolvable(model: Compiled | None, planner: str, validator: str,
                       times: dict[str, float]) -> PlanResult | None:
     """"unsolvable" with its reason when one is found (the planner need not run); None when
-    none is. The seconds spent go to `times["explain"]`."""
+    none is (or there is no model: files kitcomp does not read). The seconds spent go to
+    `times["explain"]`."""
+    if model is None:
+        return None
     started = time.perf_counter()
     reason = explain_unsolvable(model)
     times["explain"] = time.perf_counter() - started

@@ -3,9 +3,8 @@
 - unified-planning's validator refuses a problem whose initial state leaves a numeric value
   undefined (NIST's problem files do, for functions they never use): then the plan is kept and
   validated by kitcomp's own validator, and one warning line names the value.
-- A problem proven unsolvable often is so for a plain reason: an action needs a fact that no
-  action adds and the init does not state (NIST's take-part needs partstray-has-part, which no
-  problem of NIST's states). `unsolvable_reason` names such facts.
+
+Why a problem has no plan is said by kitcomp.planning.reasons.
 """
 
 from __future__ import annotations
@@ -14,7 +13,7 @@ import itertools
 from typing import Any, TypeVar, cast
 
 from kitcomp.errors import warn
-from kitcomp.model import Compiled, FunctionTerm, Literal
+from kitcomp.model import Compiled, FunctionTerm
 
 #: How many undefined values a warning names before it says how many more there are.
 SHOWN = 3
@@ -61,22 +60,3 @@ def undefined_values(model: Compiled) -> list[str]:
                 missing.append(f"({' '.join((f.name, *args))})")
     return missing
 
-
-def unsolvable_reason(model: Compiled) -> str:
-    """'' or why no plan can exist: the facts some action or the goal needs that no action adds
-    and the init does not state."""
-    added = {e.atom.predicate for a in model.domain.actions for e in a.effect
-             if isinstance(e, Literal) and e.positive}
-    stated = {a.predicate for a in model.problem.init}
-    needs: dict[str, list[str]] = {}
-    for action in model.domain.actions:
-        for c in action.precondition:
-            if isinstance(c, Literal) and c.positive:
-                needs.setdefault(c.atom.predicate, []).append(action.name)
-    for g in model.problem.goal:
-        if isinstance(g, Literal) and g.positive:
-            needs.setdefault(g.atom.predicate, []).append("the goal")
-    lacking = sorted(p for p in needs if p not in added and p not in stated)
-    said = [f"{', '.join(sorted(set(needs[p])))} need{'s' if len(set(needs[p])) == 1 else ''} "
-            f"{p}, which no action adds and the init does not state" for p in lacking]
-    return "; ".join(said)
