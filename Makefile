@@ -57,6 +57,7 @@ bench: install check-java
 	$(BIN)/python -m benchmarks.perception
 	$(BIN)/python -m benchmarks.plan
 	$(BIN)/python -m benchmarks.scale
+	$(BIN)/python -m benchmarks.reasons
 	$(BIN)/python -m benchmarks.twin
 	$(BIN)/python -m benchmarks.readme
 

@@ -237,9 +237,11 @@ def test_unreachable_goal_found_before_search(tmp_path: Path, a2b2c1: Compiled) 
         "    (endeffector-type-kit tray_gripper kit_a2b2c1)\n", ""))
     result = plan_pddl(domain, problem)
     assert result.status == "unsolvable"
-    assert result.reason is not None and result.times["plan"] == 0  # ENHSP was not run
-    assert result.message.startswith("no plan exists: (kit-location-lbwk kit_a2b2c1 "
-                                     "finished_kit_receiver) can never hold")
+    assert "Unsolvable by AIBR" in result.message
+    # and why (kitcomp.planning.reasons, once the planner has said it)
+    assert result.reason is not None
+    assert ("; no plan exists: (kit-location-lbwk kit_a2b2c1 finished_kit_receiver) can never "
+            "hold") in result.message
     assert "needs (endeffector-type-kit ?endeffector kit_a2b2c1), which no action" in (
         result.message)
 

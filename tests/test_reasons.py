@@ -8,13 +8,14 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
+from benchmarks.reasons import CAPACITY, with_part_d
 
 import kitcomp
-from kitcomp.model import Atom, Compiled, FunctionTerm, Literal
+from kitcomp.model import Atom, Compiled, FunctionTerm, Literal, PlanResult
 from kitcomp.model.reason import Bound, Unreachable
 from kitcomp.planning.files import read_first
 from kitcomp.planning.lifted import abstraction
-from kitcomp.planning.reasons import explain_unsolvable
+from kitcomp.planning.reasons import explain_unsolvable, explained, quick_reason
 from kitcomp.resources import data_dir, examples
 from kitcomp.tools.generate import spec_for, write_cell
 
@@ -22,30 +23,6 @@ from .conftest import EXAMPLE, ROOT
 from .random_models import random_model, solvable
 
 NIST = ROOT / "tests" / "data" / "nist"
-CAPACITY = r'(capacity-kit\.{kit}\.{tray}"/><Literal[^>]*>)\d+<'
-
-
-def with_part_d(out: Path, parts: int = 4, asked: int = 6) -> Path:
-    """examples/a2b2c1 with a fourth parts tray, part_d_tray, holding `parts` parts of
-    sku_part_d, and a kit design asking `asked` of them."""
-    out.mkdir(parents=True)
-    for name in ("init.owl", "goal.owl"):
-        lines = (EXAMPLE / name).read_text(encoding="utf-8").splitlines()
-        end = lines.index("</Ontology>")
-        extra = []
-        for line in lines:
-            if "part_c" not in line:
-                continue
-            number = re.search(r"part_c_(\d+)", line)
-            if number and int(number.group(1)) > parts:
-                continue
-            extra.append(line.replace("part_c", "part_d"))
-        extra = [re.sub(CAPACITY.format(kit="kit_a2b2c1", tray="part_d_tray"), rf"\g<1>{asked}<",
-                        re.sub(r"(quantity-partstray\.part_d_tray\"/><Literal[^>]*>)\d+<",
-                               rf"\g<1>{parts}<", line)) for line in extra]
-        lines[end:end] = extra
-        (out / name).write_text("\n".join(lines) + "\n", encoding="utf-8")
-    return out
 
 
 def test_the_capacity_slip_names_the_kit_the_tray_and_both_numbers(tmp_path: Path) -> None:
@@ -73,12 +50,14 @@ def test_as_many_as_the_tray_holds_is_no_slip(tmp_path: Path) -> None:
     assert explain_unsolvable(kitcomp.load(with_part_d(tmp_path / "cell", 4, 4))) is None
 
 
-def test_a_goal_no_action_can_reach_names_its_missing_support() -> None:
-    model = kitcomp.load(EXAMPLE)
+def _without_kit_gripping(model: Compiled) -> Compiled:
     gone = Atom("endeffector-type-kit", ("tray_gripper", "kit_a2b2c1"))
-    model = replace(model, problem=replace(model.problem, init=tuple(
+    return replace(model, problem=replace(model.problem, init=tuple(
         a for a in model.problem.init if a != gone)))
-    reason = explain_unsolvable(model)
+
+
+def test_a_goal_no_action_can_reach_names_its_missing_support() -> None:
+    reason = explain_unsolvable(_without_kit_gripping(kitcomp.load(EXAMPLE)))
     assert isinstance(reason, Unreachable)
     assert reason.goal == Literal(Atom("kit-location-lbwk", ("kit_a2b2c1",
                                                             "finished_kit_receiver")))
@@ -91,6 +70,22 @@ def test_a_goal_no_action_can_reach_names_its_missing_support() -> None:
         "make it hold but needs (kit-location-robot kit_a2b2c1 ?robot); take-kit would make "
         "that hold but needs (endeffector-type-kit ?endeffector kit_a2b2c1), which no action "
         "makes hold and the init does not state")
+
+
+def test_a_reason_needing_the_relaxation_is_found_after_the_planner() -> None:
+    """The quick check before planning does not relax; once the planner says unsolvable, or
+    runs out of time, the whole analysis does, and a proof turns a time-out into unsolvable."""
+    model = _without_kit_gripping(kitcomp.load(EXAMPLE))
+    assert quick_reason(model) is None
+    for status, said in (("unsolvable", "ENHSP: Problem unsolvable"),
+                         ("timeout", "no plan within 1 s")):
+        result = explained(PlanResult(status, (), "enhsp", "", {"plan": 1.0}, said), model)
+        assert result.status == "unsolvable" and isinstance(result.reason, Unreachable)
+        assert result.message.startswith(f"{said}; no plan exists: (kit-location-lbwk ")
+        assert result.times["explain"] > 0
+    error = PlanResult("error", (), "enhsp", "", {}, "the JVM was killed")
+    assert explained(error, model) is error  # a crash proves nothing: nothing is looked for
+    assert explained(PlanResult("timeout"), kitcomp.load(EXAMPLE)).status == "timeout"
 
 
 def test_nists_a2b2c1_problem_is_explained() -> None:
@@ -154,8 +149,9 @@ def test_no_reason_for_any_cell_that_has_a_plan(tmp_path: Path) -> None:
     """Every shipped and generated cell has a plan (the planning tests find them): neither it
     nor its lifted (counted) formulation gets a reason."""
     for name, model in _solvable_cells(tmp_path):
-        assert explain_unsolvable(model) is None, name
-        assert explain_unsolvable(abstraction(model).lifted) is None, f"{name}, lifted"
+        for way in (explain_unsolvable, quick_reason):
+            assert way(model) is None, name
+            assert way(abstraction(model).lifted) is None, f"{name}, lifted"
 
 
 @pytest.mark.parametrize("counting", [False, True])
@@ -166,9 +162,10 @@ def test_never_a_reason_where_a_search_finds_a_plan(counting: bool) -> None:
     for seed in range(150):
         model = random_model(seed, counting)
         reason = explain_unsolvable(model)
+        quick = quick_reason(model)
         verdict = solvable(model)
         if verdict:
-            assert reason is None, (seed, reason.text() if reason else "")
+            assert reason is None and quick is None, (seed, (reason or quick).text())
         elif verdict is False:
             found[reason is not None] += 1
         if reason is not None:
@@ -182,4 +179,4 @@ def test_never_a_reason_where_a_search_finds_a_plan_many(counting: bool) -> None
     for seed in range(150, 2150):
         model = random_model(seed, counting)
         if solvable(model):
-            assert explain_unsolvable(model) is None, seed
+            assert explain_unsolvable(model) is None and quick_reason(model) is None, seed

@@ -8,17 +8,16 @@ import re
 from pathlib import Path
 
 import pytest
+from benchmarks.reasons import CAPACITY, big_slip, with_part_d
 from click.testing import CliRunner
 
 import kitcomp
 from kitcomp.cli import main
 from kitcomp.model.reason import Bound
 from kitcomp.planning import plan
-from kitcomp.tools.generate import spec_for, write_cell
 
 from .conftest import ROOT, needs_java
 from .test_json_contract import validate
-from .test_reasons import CAPACITY, with_part_d
 
 NIST = ROOT / "tests" / "data" / "nist"
 
@@ -91,13 +90,7 @@ def test_a_proven_reason_skips_the_planner(example_copy: Path) -> None:
 def test_the_slip_in_a_10000_part_order_is_explained(tmp_path: Path) -> None:
     """200 kits of 50 parts, each tray holding what the kits need: one kit asking one part
     more asks 1001 of a tray that holds 1,000 (benchmarks/reasons.py times it)."""
-    cell = tmp_path / "big"
-    write_cell(spec_for(10, 50, 200), cell)
-    init = cell / "init.owl"
-    text, n = re.subn(CAPACITY.format(kit="kit_a5b5c5d5e5f5g5h5i5j5_7", tray="part_c_tray"),
-                      r"\g<1>6<", init.read_text(encoding="utf-8"))
-    assert n == 1
-    init.write_text(text, encoding="utf-8")
+    cell = big_slip(tmp_path / "big")
     from kitcomp.planning.reasons import explain_unsolvable
 
     reason = explain_unsolvable(kitcomp.load(cell))

@@ -49,7 +49,7 @@ from kitcomp.planning.files import (
     texts_for_up,
 )
 from kitcomp.planning.lifted import Abstraction, BindError, abstraction, bind
-from kitcomp.planning.reasons import proven_unsolvable
+from kitcomp.planning.reasons import explained, proven_unsolvable
 from kitcomp.progress import Progress, reported, silent
 
 __all__ = ["DEFAULT_VALIDATOR", "ENHSP_DEFAULT", "ENHSP_LIFTED_DEFAULT", "ENHSP_PRESETS",
@@ -324,8 +324,8 @@ def plan(
     configuration); every planner outcome is a PlanResult.
     """
     chosen = refusals.validator_for_model(model, _check_validator(validator))
-    result = _plan(model, planner, configuration, timeout, formulation, chosen, strategy,
-                   progress)
+    result = explained(_plan(model, planner, configuration, timeout, formulation, chosen,
+                             strategy, progress), model)
     return result if result.validator else replace(result, validator=chosen)
 
 
@@ -408,8 +408,8 @@ def plan_pddl(
     times["plan"] = verdict.seconds
     message = run.said(verdict.message)
     if verdict.status != "solved":
-        return PlanResult(verdict.status, (), planner, label, times, message,
-                          validator=validator)
+        return explained(PlanResult(verdict.status, (), planner, label, times, message,
+                                    validator=validator), read)
     raw = verdict.plan or ()
     started = time.perf_counter()
     why = _verdict(validator, _check_files(files, raw, validator),

@@ -2,42 +2,72 @@
 
 A step *uses up* a fact when it needs it, deletes it and adds nothing of its predicate: after
 the step the fact is false, so the steps that use up a fact happen at most as often as it holds
-initially plus as often as some step makes it hold again. Steps are counted in groups, one
-action with some parameters given: `fires` bounds how often a group can happen (through the
-fact it uses up that gives the smallest bound), `holds` how often a fact can become true (its
-init, plus how often each action that adds it can happen). A part leaves its tray once: a
-take-part step uses up (part-location-partstray ?part ?tray), which no action adds, so take-part
-happens at most once per part in a tray, and so does every put-part of that part.
+initially plus as often as some step makes it hold again. A part leaves its tray once: take-part
+uses up (part-location-partstray ?part ?tray), which no action adds, so take-part happens at most
+once per part in a tray, and so does every put-part of that part.
 
-A term then rises by at most the sum, over the steps that raise it, of their amount times how
-often they can happen; a cycle (a fact that only steps needing it can make hold again) counts
-as no bound. Only the relaxed facts (kitcomp.planning.relaxed) are counted, and only conditions
-a real step must meet are used, so each bound holds for every plan: a goal beyond it cannot be
-reached.
+The counts are tables, computed once per model from the init alone (no grounding of actions):
+`holds(predicate)` says how often each fact can become true (the init, plus the rows of the
+actions adding it), `fires(action, slots)` how often steps of an action can happen, by the
+objects of some of its parameters (`None` in a row: the same for every object). Each action is
+counted through one fact it uses up whose predicate is itself bounded (an order found once: a
+predicate no action adds is bounded; an action is, through such a predicate; a predicate is
+when every action adding it is); a cycle (robot-empty, which only steps needing it give back)
+bounds nothing. A step must also meet its conditions on facts no action adds (origin-part,
+endeffector-type-part): only the facts it could use up under them are counted.
+
+A term then rises by at most its start (or the largest value assigned to it) plus, for each
+action raising it, the amount times how often the action can happen. Every count is at least
+what any plan can do, so a goal beyond it cannot be reached.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
-from dataclasses import dataclass
+import itertools
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from typing import Any
 
-from kitcomp.model import FunctionTerm, Literal, NumericEffect
-from kitcomp.planning.joins import INF, Cache, Part, Row, Shape, solve
-from kitcomp.planning.relaxed import Relaxed
+from kitcomp.model import Compiled, FunctionTerm, Literal, NumericEffect
+from kitcomp.planning.joins import INF, Facts, Row, Shape, objects_by_type, shape_of
 
+#: A row of a table: an object per slot, None for any object.
+Key = tuple[str | None, ...]
 Fixed = tuple[tuple[str, str], ...]
-Fact = tuple[str, Row]
+Layer = dict[Key, float]
+
+
+@dataclass
+class Table:
+    """How often steps of one action can happen, by the objects of `slots` (its parameters):
+    each row counts the facts of the literal it uses up (`literal`), listed in `sources`."""
+
+    slots: tuple[str, ...]
+    literal: int
+    rows: dict[Key, float] = field(default_factory=dict)
+    sources: dict[Key, list[Key]] = field(default_factory=dict)
+
+    def matching(self, given: Mapping[str, str]) -> list[Key]:
+        """The rows that count steps whose parameters are `given` (a slot not given only
+        matches rows that hold for any object)."""
+        choices = [(given[s], None) if s in given else (None,) for s in self.slots]
+        return [k for k in itertools.product(*choices) if k in self.rows]
+
+    def at(self, given: Mapping[str, str]) -> float:
+        """How often steps with parameters `given` (every slot) can happen."""
+        return sum(self.rows[k] for k in self.matching(given))
 
 
 @dataclass(frozen=True)
 class Mover:
     """Steps of one action (parameters `fixed`) that change a term by `amount` each time
-    (an assignment sets it to `amount`)."""
+    (an assignment sets it to `amount`); `slots` are the parameters the term names."""
 
     shape: Shape
     fixed: Fixed
     update: str
     amount: float
+    slots: tuple[str, ...]
 
 
 @dataclass(frozen=True)
@@ -64,122 +94,164 @@ def consumed(shape: Shape) -> tuple[int, ...]:
 
 
 class Counter:
-    """Counting bounds over the relaxed facts of a model (memoised: build one per model)."""
+    """The counting tables of a model (memoised: build one per model). `ranges`, when given,
+    are relaxed ranges (kitcomp.planning.relaxed) that also bound each term."""
 
-    def __init__(self, relaxed: Relaxed) -> None:
-        self.relaxed = relaxed
-        self.facts = relaxed.facts
-        self.cache: Cache = {}
-        self.init = {(a.predicate, a.args) for a in relaxed.model.problem.init}
-        self.values = dict(relaxed.model.problem.values)
+    def __init__(self, model: Compiled, ranges: Facts | None = None) -> None:
+        domain, problem = model.domain, model.problem
+        self.model, self.ranges = model, ranges
+        types = objects_by_type(domain, problem)
+        self.shapes = tuple(shape_of(a, domain, types) for a in domain.actions)
+        self.init: dict[str, set[Row]] = {}
+        for atom in problem.init:
+            self.init.setdefault(atom.predicate, set()).add(atom.args)
+        self.values = dict(problem.values)
         self.adders: dict[str, list[tuple[Shape, Row]]] = {}
         self.movers: dict[str, list[tuple[Shape, NumericEffect]]] = {}
-        self.uses = {s.name: consumed(s) for s in relaxed.shapes}
-        for s in relaxed.shapes:
+        for s in self.shapes:
             for e in s.action.effect:
                 if isinstance(e, Literal) and e.positive:
                     self.adders.setdefault(e.atom.predicate, []).append((s, e.atom.args))
                 elif isinstance(e, NumericEffect):
                     self.movers.setdefault(e.term.function, []).append((s, e))
-        self._fires: dict[tuple[str, Fixed], tuple[float, int | None]] = {}
-        self._holds: dict[Fact, float] = {}
-        self._sums: dict[tuple[object, ...], float] = {}
-        self._busy: set[object] = set()
+        self.uses = {s.name: consumed(s) for s in self.shapes}
+        self.via = self._order()
+        self._fires: dict[tuple[str, tuple[str, ...]], Table | None] = {}
+        self._holds: dict[str, list[Layer] | None] = {}
+        self._index: dict[tuple[str, tuple[int, ...]], dict[Row, list[Row]]] = {}
+        self._plans: dict[tuple[object, ...], list[Any]] = {}
 
-    def fires(self, shape: Shape, fixed: Fixed) -> float:
-        """At most how often steps of `shape` with parameters `fixed` can happen."""
-        return self.fired(shape, fixed)[0]
+    def _order(self) -> dict[str, int]:
+        """For each action that can be counted, the literal it is counted through: one whose
+        predicate is bounded, with the fewest actions below it."""
+        rank = {p: 0 for s in self.shapes for p, _ in s.literals if p not in self.adders}
+        via: dict[str, int] = {}
+        changed = True
+        while changed:
+            changed = False
+            for s in self.shapes:
+                ranked = [i for i in self.uses[s.name] if s.literals[i][0] in rank]
+                if s.name not in via and ranked:
+                    via[s.name] = min(ranked, key=lambda i: (rank[s.literals[i][0]], i))
+                    changed = True
+            for p, adding in self.adders.items():
+                if p not in rank and all(s.name in via for s, _ in adding):
+                    rank[p] = 1 + max(rank[s.literals[via[s.name]][0]] for s, _ in adding)
+                    changed = True
+        return via
 
-    def fired(self, shape: Shape, fixed: Fixed) -> tuple[float, int | None]:
-        """`fires`, and the used-up literal that gives the bound (None: no step can happen, or
-        nothing bounds them)."""
-        key = (shape.name, fixed)
-        if key in self._fires:
-            return self._fires[key]
-        if key in self._busy:
-            return INF, None
-        self._busy.add(key)
-        best: tuple[float, int | None] = (INF, None)
-        for li in self.uses[shape.name]:
-            total = self.through(shape, dict(fixed), li)
-            if total < best[0]:
-                best = (total, li)
-            if total == 0:
-                break
-        self._busy.discard(key)
-        self._fires[key] = best
-        return best
-
-    def used(self, shape: Shape, fixed: Mapping[str, str], li: int) -> list[Row]:
-        """The facts of literal `li` that steps of `shape` (parameters `fixed`) can use up."""
-        found = self._part(shape, fixed, li)
-        return [] if found is None else self._facts(shape, fixed, li, found[1])
-
-    def _part(self, shape: Shape, fixed: Mapping[str, str], li: int
-              ) -> tuple[tuple[object, ...], Part | None] | None:
-        """The component binding literal `li`'s free parameters, and what names the facts it
-        gives (None: no step can happen)."""
-        args = shape.literals[li][1]
-        free = sorted({a for a in args if a not in fixed})
-        found = solve(shape, self.facts, fixed, free, self.cache)
-        if found is None:
-            return None
-        part = found.part_of(free[0]) if free else None
-        key = (li, part.key if part is not None else None,
-               tuple(fixed.get(a, "?") for a in args))
-        return key, part
-
-    @staticmethod
-    def _facts(shape: Shape, fixed: Mapping[str, str], li: int, part: Part | None
-               ) -> list[Row]:
-        args = shape.literals[li][1]
-        if part is None:
-            return [tuple(fixed[a] for a in args)]
-        at = {v: k for k, v in enumerate(part.variables)}
-        return sorted({tuple(fixed[a] if a in fixed else row[at[a]] for a in args)
-                       for row in part.rows})
-
-    def through(self, shape: Shape, fixed: Mapping[str, str], li: int) -> float:
-        """How often the steps can happen, counted through the facts of literal `li`: as
-        often as those facts can become true, in all."""
-        found = self._part(shape, fixed, li)
-        if found is None:
-            return 0
-        key, part = found
-        if key in self._sums:
-            return self._sums[key]
-        predicate = shape.literals[li][0]
-        total: float = 0
-        for fact in self._facts(shape, fixed, li, part):
-            total += self.holds(predicate, fact)
-            if total == INF:
-                break
-        self._sums[key] = total
-        return total
-
-    def holds(self, predicate: str, row: Row) -> float:
-        """At most how often the fact can become true (holding in the init counts once)."""
-        fact = (predicate, row)
-        if fact in self._holds:
-            return self._holds[fact]
-        if fact in self._busy:
-            return INF
-        self._busy.add(fact)
-        total: float = 1 if fact in self.init else 0
-        for shape, fixed in self.adding(predicate, row):
-            total += self.fires(shape, fixed)
-            if total == INF:
-                break
-        self._busy.discard(fact)
-        self._holds[fact] = total
-        return total
-
-    def adding(self, predicate: str, row: Row) -> Iterator[tuple[Shape, Fixed]]:
-        """The groups of steps that would add the fact: an action, its parameters given."""
+    def holds(self, predicate: str) -> list[Layer] | None:
+        """How often each fact of `predicate` can become true, as layers whose values add up
+        (the init's facts once each, then one layer per action adding it); None: unbounded."""
+        if predicate in self._holds:
+            return self._holds[predicate]
+        layers: list[Layer] | None = [{row: 1 for row in self.init.get(predicate, ())}]
         for shape, args in self.adders.get(predicate, ()):
-            fixed = unify(shape, args, row)
-            if fixed is not None:
-                yield shape, fixed
+            slots = tuple(sorted(set(args)))
+            table = self.fires(shape, slots)
+            if table is None or layers is None:
+                layers = None
+                break
+            at = [slots.index(a) for a in args]
+            layer: Layer = {}
+            for key, value in table.rows.items():
+                mapped = tuple(key[k] for k in at)
+                layer[mapped] = layer.get(mapped, 0) + value
+            layers.append(layer)
+        self._holds[predicate] = layers
+        return layers
+
+    def fires(self, shape: Shape, slots: tuple[str, ...]) -> Table | None:
+        """How often steps of `shape` can happen, by the objects of `slots`; None: unbounded."""
+        key = (shape.name, slots)
+        if key not in self._fires:
+            self._fires[key] = None
+            li = self.via.get(shape.name)
+            layers = self.holds(shape.literals[li][0]) if li is not None else None
+            self._fires[key] = (self._count(shape, slots, li, layers)
+                                if li is not None and layers is not None else None)
+        return self._fires[key]
+
+    def _count(self, shape: Shape, slots: tuple[str, ...], li: int,
+               layers: list[Layer]) -> Table:
+        args = shape.literals[li][1]
+        filters = [i for i, (p, _) in enumerate(shape.literals)
+                   if i != li and p not in self.adders]
+        wanted = set(slots) | set(args)
+        free = [v for v in dict.fromkeys(args) if v not in slots]
+        table = Table(slots, li)
+        for layer in layers:
+            for fact, value in layer.items():
+                if not value:
+                    continue
+                for b in self._allowed(shape, filters, _bind(shape, args, fact), wanted):
+                    many = 1
+                    for v in free:
+                        many *= 1 if v in b else len(shape.pools[v])
+                    row = tuple(b.get(s) for s in slots)
+                    table.rows[row] = table.rows.get(row, 0) + value * many
+                    table.sources.setdefault(row, []).append(tuple(b.get(a) for a in args))
+        return table
+
+    def _allowed(self, shape: Shape, filters: list[int], start: dict[str, str] | None,
+                 wanted: set[str]) -> list[dict[str, str]]:
+        """The bindings extending `start` that meet the conditions on facts no action adds,
+        kept on the `wanted` variables (a condition binding nothing wanted is only checked)."""
+        if start is None:
+            return []
+        found = [start]
+        for step in self._steps(shape, tuple(filters), frozenset(start), frozenset(wanted)):
+            index, key_at, new, grow = step
+            out = []
+            for b in found:
+                facts = index.get(tuple(b[v] for v in key_at), ())
+                if not grow:
+                    if any(all(f[j] in shape.pools[v] for j, v in new) for f in facts):
+                        out.append(b)
+                    continue
+                for f in facts:
+                    if all(f[j] in shape.pools[v] for j, v in new):
+                        grown = dict(b)
+                        if all(grown.setdefault(v, f[j]) == f[j] for j, v in new):
+                            out.append(grown)
+            found = out
+            if not found:
+                break
+        return found
+
+    def _steps(self, shape: Shape, filters: tuple[int, ...], bound: frozenset[str],
+               wanted: frozenset[str]) -> list[tuple[dict[Row, list[Row]], tuple[str, ...],
+                                                     list[tuple[int, str]], bool]]:
+        """The order the conditions are checked in, from the variables `bound`: each as the
+        init's index by its bound positions, those variables, the new ones by position, and
+        whether they are kept."""
+        key = (shape.name, filters, bound, wanted)
+        if key not in self._plans:
+            steps = []
+            todo, known = list(filters), set(bound)
+            while todo:
+                i = max(todo, key=lambda j: (sum(a in known for a in shape.literals[j][1]), -j))
+                todo.remove(i)
+                predicate, args = shape.literals[i]
+                positions = tuple(j for j, a in enumerate(args) if a in known)
+                new = [(j, a) for j, a in enumerate(args) if a not in known]
+                later = {a for j in todo for a in shape.literals[j][1]}
+                grow = any(a in wanted or a in later for _, a in new)
+                steps.append((self._init_index(predicate, positions),
+                              tuple(args[j] for j in positions), new, grow))
+                if grow:
+                    known |= {a for _, a in new}
+            self._plans[key] = steps
+        return self._plans[key]
+
+    def _init_index(self, predicate: str, positions: tuple[int, ...]) -> dict[Row, list[Row]]:
+        key = (predicate, positions)
+        if key not in self._index:
+            index: dict[Row, list[Row]] = {}
+            for row in self.init.get(predicate, ()):
+                index.setdefault(tuple(row[j] for j in positions), []).append(row)
+            self._index[key] = index
+        return self._index[key]
 
     def reach(self, term: FunctionTerm) -> Reach | None:
         """How far `term` can move (None: the init leaves it undefined)."""
@@ -195,7 +267,8 @@ class Counter:
             fixed = unify(shape, effect.term.args, term.args)
             if fixed is None:
                 continue
-            mover = Mover(shape, fixed, effect.update, effect.value)
+            slots = tuple(sorted(set(effect.term.args)))
+            mover = Mover(shape, fixed, effect.update, effect.value, slots)
             if effect.update == "assign":
                 high, low = max(high, effect.value), min(low, effect.value)
                 (raising if effect.value > start else lowering).append(mover)
@@ -203,23 +276,40 @@ class Counter:
             step = effect.value if effect.update == "increase" else -effect.value
             if step == 0:
                 continue
-            times = self.fires(shape, fixed)
+            times = self.times(mover)
             if step > 0:
                 up += step * times if times else 0
                 raising.append(mover)
             else:
                 down += -step * times if times else 0
                 lowering.append(mover)
-        low_r, high_r = self.facts.range(term.function, term.args)
-        return Reach(term, start, min(high + up, high_r), max(low - down, low_r),
-                     tuple(raising), tuple(lowering))
+        high, low = high + up, low - down
+        if self.ranges is not None:
+            low_r, high_r = self.ranges.range(term.function, term.args)
+            high, low = min(high, high_r), max(low, low_r)
+        return Reach(term, start, high, low, tuple(raising), tuple(lowering))
+
+    def times(self, mover: Mover) -> float:
+        """How often the mover's steps can happen."""
+        table = self.fires(mover.shape, mover.slots)
+        return INF if table is None else table.at(dict(mover.fixed))
+
+
+def _bind(shape: Shape, args: Iterable[str], fact: Key,
+          start: Mapping[str, str] | None = None) -> dict[str, str] | None:
+    """`start` with the literal's variables bound to the fact's objects (None: they clash, or
+    an object is not of its parameter's type); a None object binds nothing."""
+    b = dict(start or {})
+    for var, obj in zip(args, fact, strict=True):
+        if obj is None:
+            continue
+        if b.setdefault(var, obj) != obj or obj not in shape.pools[var]:
+            return None
+    return b
 
 
 def unify(shape: Shape, args: Row, row: Row) -> Fixed | None:
     """The parameters of `shape` that make the atom over `args` the fact `row` (None: none
     do, or an object is not of its parameter's type)."""
-    fixed: dict[str, str] = {}
-    for var, obj in zip(args, row, strict=True):
-        if fixed.setdefault(var, obj) != obj or obj not in shape.pools[var]:
-            return None
-    return tuple(sorted(fixed.items()))
+    fixed = _bind(shape, args, row)
+    return None if fixed is None else tuple(sorted(fixed.items()))

@@ -14,9 +14,9 @@ from dataclasses import dataclass
 
 from kitcomp.model import Atom, Comparison, FunctionTerm, Literal, NumericEffect
 from kitcomp.model.kitting import natural_key
-from kitcomp.model.reason import Bound, Use
-from kitcomp.planning.bounds import Counter, Mover, Reach
-from kitcomp.planning.joins import Row, Shape, solve
+from kitcomp.model.reason import Bound, Reason, Span, Unreachable, Use
+from kitcomp.planning.bounds import Counter, Key, Mover, Reach, Table
+from kitcomp.planning.joins import Row, Shape
 
 FLIP = {"<": ">", "<=": ">=", "=": "=", ">=": "<=", ">": "<"}
 #: The longest chain of used-up facts a reason names.
@@ -42,7 +42,7 @@ class Ask:
         return r.low >= self.target if self.strict else r.low > self.target
 
 
-def bound_reason(counter: Counter, goals: Iterable[Literal | Comparison]) -> Bound | None:
+def bound_reason(counter: Counter, goals: Iterable[Literal | Comparison]) -> Reason | None:
     """The first goal comparison out of reach, alone or with others that share what limits
     them; None when every one looks reachable."""
     asks = [a for g in goals if isinstance(g, Comparison) for a in [_ask(counter, g)] if a]
@@ -81,10 +81,13 @@ def _ask(counter: Counter, goal: Comparison) -> Ask | None:
     return None
 
 
-def _single(counter: Counter, ask: Ask) -> Bound:
+def _single(counter: Counter, ask: Ask) -> Reason:
     r = ask.reach
     movers = r.raising if ask.rising else r.lowering
-    mover = max(movers, key=lambda m: counter.fires(m.shape, m.fixed) > 0)
+    if not movers:
+        return Unreachable(ask.goal, (), "unmoved", (Span(r.term, r.start, r.start),), r.term,
+                           ask.rising)
+    mover = max(movers, key=lambda m: counter.times(m) > 0)
     limit, supply, objects = _limit(counter, mover)
     return Bound((ask.goal,), (r.term,), (ask.target,), (r.start,), (ask.target_term,),
                  ask.target, r.high if ask.rising else r.low, ask.rising, mover.shape.name,
@@ -96,33 +99,48 @@ def _step(mover: Mover) -> float:
 
 
 def _shared(counter: Counter, asks: Sequence[Ask]) -> Bound | None:
-    groups: dict[tuple[object, ...], list[tuple[Ask, Mover, int]]] = {}
+    """Asks whose steps all count the same facts (one row of the mover's table, the same for
+    each of them) and that together need more than those facts allow."""
+    groups: dict[tuple[object, ...], dict[FunctionTerm, Ask]] = {}
+    movers: dict[tuple[object, ...], tuple[Mover, Key]] = {}
     for ask in asks:
         only = _only_mover(ask)
-        if only is None:
+        table = counter.fires(only.shape, only.slots) if only is not None else None
+        if only is None or table is None:
             continue
-        for li in counter.uses[only.shape.name]:
-            key = _supply_key(counter, only, li)
-            if key is not None:
-                groups.setdefault(key, []).append((ask, only, li))
-    for members in groups.values():
+        rows = table.matching(dict(only.fixed))
+        if len(rows) != 1:
+            continue
+        key: tuple[object, ...] = (only.shape.name, only.slots, rows[0], only.update,
+                                   only.amount, ask.rising)
+        movers.setdefault(key, (only, rows[0]))
+        group = groups.setdefault(key, {})
+        term = ask.reach.term
+        if term not in group or _need(ask) > _need(group[term]):
+            group[term] = ask
+    for key, members in groups.items():
         if len(members) < 2:
             continue
-        ask0, mover, li = members[0]
-        supply = counter.through(mover.shape, dict(mover.fixed), li)
-        reachable = abs(_step(mover)) * supply
-        needed = sum(abs(a.target - a.reach.start) for a, _, _ in members)
+        mover, row = movers[key]
+        table = counter.fires(mover.shape, mover.slots)
+        assert table is not None
+        reachable = abs(_step(mover)) * table.rows[row]
+        needed = sum(_need(a) for a in members.values())
         if needed > reachable:
-            limit, count, objects = _limit(counter, mover, li)
-            asks_in = [a for a, _, _ in members]
+            asks_in = sorted(members.values(), key=lambda a: asks.index(a))
+            limit, count, objects = _limit(counter, mover)
             terms = tuple(a.reach.term for a in asks_in)
             return Bound(tuple(a.goal for a in asks_in), terms,
                          tuple(a.target for a in asks_in),
                          tuple(a.reach.start for a in asks_in),
                          tuple(a.target_term for a in asks_in), needed, reachable,
-                         ask0.rising, mover.shape.name, _step(mover), limit, count, objects,
-                         _over(counter, terms))
+                         asks_in[0].rising, mover.shape.name, _step(mover), limit, count,
+                         objects, _over(counter, terms))
     return None
+
+
+def _need(ask: Ask) -> float:
+    return abs(ask.target - ask.reach.start)
 
 
 def _only_mover(ask: Ask) -> Mover | None:
@@ -133,78 +151,74 @@ def _only_mover(ask: Ask) -> Mover | None:
     if len(movers) != 1 or ask.strict or any(m.update == "assign" for m in (*movers, *against)):
         return None
     mover = movers[0]
-    if mover.update == "assign":
-        return None
     same = [e for e in mover.shape.action.effect
             if isinstance(e, NumericEffect) and e.term.function == r.term.function]
     return mover if len(same) == 1 else None
 
 
-def _supply_key(counter: Counter, mover: Mover, li: int) -> tuple[object, ...] | None:
-    """What names the facts the steps use up through literal `li` (the same for steps of
-    different goals that draw on the same facts); None when no step can happen."""
-    shape, fixed = mover.shape, dict(mover.fixed)
-    args = shape.literals[li][1]
-    free = sorted({a for a in args if a not in fixed})
-    found = solve(shape, counter.facts, fixed, free, counter.cache)
-    if found is None:
-        return None
-    part = found.part_of(free[0]) if free else None
-    return (shape.name, li, mover.update, mover.amount,
-            part.key if part is not None else None, tuple(fixed.get(a, "?") for a in args))
+Level = tuple[Shape, Table, list[Key]]
 
 
-def _limit(counter: Counter, mover: Mover, li: int | None = None
-           ) -> tuple[tuple[Use, ...], int, tuple[str, ...]]:
+def _limit(counter: Counter, mover: Mover) -> tuple[tuple[Use, ...], int, tuple[str, ...]]:
     """What limits the mover's steps: the facts used up at each link, how many of the last
     the init states, and the objects they differ by."""
-    shape, fixed = mover.shape, dict(mover.fixed)
-    if li is None:
-        li = counter.fired(shape, mover.fixed)[1]
+    table = counter.fires(mover.shape, mover.slots)
+    if table is None:
+        return (), 0, ()
+    level: Level | None = (mover.shape, table, table.matching(dict(mover.fixed)))
     uses: list[Use] = []
-    groups: list[tuple[Shape, dict[str, str], int]] = [(shape, fixed, li)] if li is not None else []
-    facts: list[Row] = []
+    facts: list[Key] = []
     predicate = ""
-    while groups and len(uses) < DEPTH:
-        shape, _, li = groups[0]
-        predicate, args = shape.literals[li]
-        facts = sorted({f for s, fx, i in groups for f in counter.used(s, fx, i)})
-        initially = sum((predicate, f) in counter.init for f in facts)
-        uses.append(Use(shape.name, _pattern(predicate, args, facts), initially))
-        groups = _next(counter, predicate, facts)
-    root = [f for f in facts if (predicate, f) in counter.init]
+    while level is not None and len(uses) < DEPTH:
+        shape, table, rows = level
+        predicate, args = shape.literals[table.literal]
+        facts = sorted({f for r in rows for f in table.sources.get(r, ())},
+                       key=lambda f: tuple(x or "" for x in f))
+        initial = counter.init.get(predicate, set())
+        uses.append(Use(shape.name, _pattern(shape, predicate, args, facts),
+                        sum(f in initial for f in facts)))
+        level = _next(counter, predicate, facts)
+    initial = counter.init.get(predicate, set())
+    root = [f for f in facts if f in initial]
     return tuple(uses), len(root), _objects(root)
 
 
-def _next(counter: Counter, predicate: str, facts: list[Row]
-          ) -> list[tuple[Shape, dict[str, str], int]]:
-    """The commonest action whose steps make the facts hold again, with what they use up."""
-    by_action: dict[str, list[tuple[Shape, dict[str, str], int]]] = {}
-    for fact in facts:
-        for shape, fixed in counter.adding(predicate, fact):
-            times, li = counter.fired(shape, fixed)
-            if times > 0 and li is not None:
-                by_action.setdefault(shape.name, []).append((shape, dict(fixed), li))
-    if not by_action:
-        return []
-    return max(sorted(by_action.items()), key=lambda kv: len(kv[1]))[1]
+def _next(counter: Counter, predicate: str, facts: list[Key]) -> Level | None:
+    """The action whose steps make most of the facts hold again, with its rows that count
+    them."""
+    best: Level | None = None
+    for shape, args in counter.adders.get(predicate, ()):
+        table = counter.fires(shape, tuple(sorted(set(args))))
+        if table is None:
+            continue
+        rows = sorted({r for f in facts for r in table.matching(
+            {a: o for a, o in zip(args, f, strict=True) if o is not None})
+            if table.rows[r]}, key=lambda r: tuple(x or "" for x in r))
+        if rows and (best is None or len(rows) > len(best[2])):
+            best = (shape, table, rows)
+    return best
 
 
-def _pattern(predicate: str, args: Row, facts: list[Row]) -> Atom:
-    """The facts as one atom: an object where they all agree, else the parameter's name."""
-    shown = [facts[0][j] if facts and all(f[j] == facts[0][j] for f in facts) else f"?{a}"
-             for j, a in enumerate(args)]
-    return Atom(predicate, tuple(shown))
+def _pattern(shape: Shape, predicate: str, args: Row, facts: list[Key]) -> Atom:
+    """The facts as one atom: an object where they all agree (or where the parameter has one
+    object only), else the parameter's name."""
+    shown = []
+    for j, a in enumerate(args):
+        seen = {f[j] for f in facts}
+        if None in seen and len(shape.pools[a]) == 1:
+            seen = set(shape.pools[a])
+        shown.append(seen.pop() if len(seen) == 1 and None not in seen else f"?{a}")
+    return Atom(predicate, tuple(str(x) for x in shown))
 
 
-def _objects(facts: list[Row]) -> tuple[str, ...]:
+def _objects(facts: list[Key]) -> tuple[str, ...]:
     """The objects the facts differ by (joined by '/' where they differ in several places)."""
     if not facts:
         return ()
     varying = [j for j in range(len(facts[0])) if any(f[j] != facts[0][j] for f in facts)]
     if not varying:
         return ()
-    names = {"/".join(f[j] for j in varying) for f in facts}
+    names = {"/".join(f[j] or "?" for j in varying) for f in facts}
     return tuple(sorted(names, key=natural_key))
 
 
@@ -213,5 +227,5 @@ def _over(counter: Counter, terms: tuple[FunctionTerm, ...]) -> str:
     varying = [j for j, a in enumerate(terms[0].args) if any(t.args[j] != a for t in terms)]
     if len(varying) != 1:
         return ""
-    declared = counter.relaxed.model.domain.find_function(terms[0].function)
+    declared = counter.model.domain.find_function(terms[0].function)
     return declared.params[varying[0]] if declared is not None else ""
