@@ -120,7 +120,7 @@ def random_model(seed: int, counting: bool = False) -> Compiled:
         levels = rng.sample(OBJECTS, rng.randint(1, 2))
         terms = ([FunctionTerm("count", ())] if rng.random() < 0.3 else
                  [FunctionTerm("level", (o,)) for o in levels])
-        goal += [Comparison(rng.choice(("=", ">=")), t, float(rng.randint(1, 3))) for t in terms]
+        goal += [Comparison(rng.choice(("=", ">=")), t, float(rng.randint(0, 3))) for t in terms]
     if rng.random() < (0.3 if counting else 0.7):
         goal.append(Literal(rng.choice(added if added and rng.random() < 0.7 else ground)))
     if not goal or (not counting and rng.random() < 0.6):
@@ -132,6 +132,23 @@ def random_model(seed: int, counting: bool = False) -> Compiled:
         goal.append(Comparison(">=", FunctionTerm("count", ()), float(rng.randint(1, 3))))
     problem = Problem("p", "random", tuple(KittingObject(o, THING, o) for o in OBJECTS), init,
                       tuple(sorted(values.items())), tuple(sorted(set(goal), key=condition_key)))
+    return Compiled(domain, problem)
+
+
+def supply_model(starts: dict[str, float], goal: list[Comparison]) -> Compiled:
+    """Every object free once; take uses up (free ?a) and gives (held ?a); put uses up
+    (held ?a) and raises (level ?b) by 1: the levels rise by 3 in all, at most."""
+    a, b = Parameter("a", THING), Parameter("b", THING)
+    free, held = Atom("free", ("a",)), Atom("held", ("a",))
+    actions = (Action("put", (a, b), (Literal(held),),
+                      (Literal(held, False), NumericEffect("increase",
+                                                           FunctionTerm("level", ("b",)), 1.0))),
+               Action("take", (a,), (Literal(free),), (Literal(free, False), Literal(held))))
+    domain = Domain("supply", (KittingClass(THING, "t"),), PREDICATES, FUNCTIONS, actions)
+    values = {FunctionTerm("level", (o,)): starts.get(o, 0.0) for o in OBJECTS}
+    problem = Problem("p", "supply", tuple(KittingObject(o, THING, o) for o in OBJECTS),
+                      tuple(Atom("free", (o,)) for o in OBJECTS), tuple(sorted(values.items())),
+                      tuple(sorted(goal, key=condition_key)))
     return Compiled(domain, problem)
 
 

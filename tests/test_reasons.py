@@ -11,7 +11,7 @@ import pytest
 from benchmarks.reasons import CAPACITY, with_part_d
 
 import kitcomp
-from kitcomp.model import Atom, Compiled, FunctionTerm, Literal, PlanResult
+from kitcomp.model import Atom, Comparison, Compiled, FunctionTerm, Literal, PlanResult
 from kitcomp.model.reason import Bound, Unreachable
 from kitcomp.planning.files import read_first
 from kitcomp.planning.lifted import abstraction
@@ -20,7 +20,7 @@ from kitcomp.resources import data_dir, examples
 from kitcomp.tools.generate import spec_for, write_cell
 
 from .conftest import EXAMPLE, ROOT
-from .random_models import random_model, solvable
+from .random_models import random_model, solvable, supply_model
 
 NIST = ROOT / "tests" / "data" / "nist"
 
@@ -128,6 +128,26 @@ def test_kits_asking_more_than_their_shared_tray_holds(tmp_path: Path) -> None:
     assert reason.text().startswith(
         "capacity-kit ?kit part_a_tray asks 7 in all over 3 Kits (2 each, 3 for kit_a2b2_2); "
         "quantity-kit ?kit part_a_tray can rise by at most 6 in all: put-part adds 1")
+
+
+def test_a_goal_met_from_the_start_asks_nothing_of_a_shared_supply() -> None:
+    """Three objects are free once: the levels can rise by 3 in all. Level o1 starts at 2 and
+    is asked at least 1 (nothing more to do); o2 and o3 ask 2 and 1: solvable."""
+    def level(o: str) -> FunctionTerm:
+        return FunctionTerm("level", (o,))
+
+    model = supply_model({"o1": 2.0}, [Comparison(">=", level("o1"), 1.0),
+                                       Comparison("=", level("o2"), 2.0),
+                                       Comparison("=", level("o3"), 1.0)])
+    assert solvable(model)
+    assert explain_unsolvable(model) is None and quick_reason(model) is None
+    short = supply_model({"o1": 2.0}, [Comparison(">=", level("o1"), 1.0),
+                                       Comparison("=", level("o2"), 2.0),
+                                       Comparison("=", level("o3"), 2.0)])
+    assert solvable(short) is False
+    reason = quick_reason(short)
+    assert isinstance(reason, Bound)
+    assert (reason.needed, reason.reachable, len(reason.goals)) == (4, 3, 2)
 
 
 def _solvable_cells(tmp_path: Path) -> list[tuple[str, Compiled]]:

@@ -3,8 +3,8 @@
 Bad PDDL is bad input: ENHSP would report it as a planner error (or crash on deep nesting), so
 the files are read first, and an error names the file, the line and the column. kitcomp's own
 reading (kitcomp.pddl.read) is kept for its validator and for saying why a problem has no plan
-(kitcomp.planning.reasons);
-unified-planning gets the texts with the requirements they declare and do not use dropped.
+(kitcomp.planning.reasons); unified-planning gets the texts with the requirements they declare
+and do not use dropped.
 """
 
 from __future__ import annotations

@@ -59,4 +59,3 @@ def undefined_values(model: Compiled) -> list[str]:
             if FunctionTerm(f.name, args) not in given:
                 missing.append(f"({' '.join((f.name, *args))})")
     return missing
-

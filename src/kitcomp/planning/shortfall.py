@@ -85,7 +85,7 @@ def _single(counter: Counter, ask: Ask) -> Reason:
     r = ask.reach
     movers = r.raising if ask.rising else r.lowering
     if not movers:
-        return Unreachable(ask.goal, (), "unmoved", (Span(r.term, r.start, r.start),), r.term,
+        return Unreachable(ask.goal, (), "unmoved", (Span(r.term, r.low, r.high),), r.term,
                            ask.rising)
     mover = max(movers, key=lambda m: counter.times(m) > 0)
     limit, supply, objects = _limit(counter, mover)
@@ -106,7 +106,7 @@ def _shared(counter: Counter, asks: Sequence[Ask]) -> Bound | None:
     for ask in asks:
         only = _only_mover(ask)
         table = counter.fires(only.shape, only.slots) if only is not None else None
-        if only is None or table is None:
+        if only is None or table is None or not _need(ask):
             continue
         rows = table.matching(dict(only.fixed))
         if len(rows) != 1:
@@ -140,7 +140,9 @@ def _shared(counter: Counter, asks: Sequence[Ask]) -> Bound | None:
 
 
 def _need(ask: Ask) -> float:
-    return abs(ask.target - ask.reach.start)
+    """How far the term must move the way asked (0: it starts where the goal asks)."""
+    gap = ask.target - ask.reach.start
+    return max(gap if ask.rising else -gap, 0)
 
 
 def _only_mover(ask: Ask) -> Mover | None:
