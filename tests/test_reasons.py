@@ -4,6 +4,7 @@ reach, NIST's a2b2c1 problem, shared supplies; and no reason for any problem tha
 from __future__ import annotations
 
 import re
+import warnings
 from dataclasses import replace
 from pathlib import Path
 
@@ -156,9 +157,11 @@ def _solvable_cells(tmp_path: Path) -> list[tuple[str, Compiled]]:
                                               goal=EXAMPLE / "xml" / "goal.xml")))
     soap = [NIST / "soapClasses.owl", NIST / "soapInstances.owl",
             NIST / "kittingWorkstationClasses.owl"]
-    cells.append(("nist init1", kitcomp.load(ontologies=soap,
-                                              init=NIST / "kittingInstancesInit1.owl",
-                                              goal=NIST / "kittingInstancesGoal1.owl")))
+    with warnings.catch_warnings():  # NIST's quirks, each said in one warning line
+        warnings.simplefilter("ignore")
+        cells.append(("nist init1", kitcomp.load(ontologies=soap,
+                                                  init=NIST / "kittingInstancesInit1.owl",
+                                                  goal=NIST / "kittingInstancesGoal1.owl")))
     for size in ((3, 6, 1), (5, 50, 2), (5, 10, 6), (1, 1, 1), (26, 26, 1)):
         cells.append((f"generated {size}", kitcomp.load(_generated(tmp_path, *size))))
     cells.append(("as many as held", kitcomp.load(with_part_d(tmp_path / "d", 4, 4))))
