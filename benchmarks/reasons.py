@@ -24,6 +24,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 
 from benchmarks.proc import Run, median, run
@@ -43,13 +44,15 @@ def _kitcomp() -> str:
     return str(Path(sys.executable).with_name("kitcomp"))
 
 
-def _seconds(work: Callable[[], object]) -> float:
-    times = []
+def _seconds(work: Callable[[], object]) -> str:
+    """`wall / CPU` seconds, medians of RUNS runs (CPU time says more on a busy machine)."""
+    wall, cpu = [], []
     for _ in range(RUNS):
-        started = time.perf_counter()
+        started, used = time.perf_counter(), time.process_time()
         work()
-        times.append(time.perf_counter() - started)
-    return median(times)
+        wall.append(time.perf_counter() - started)
+        cpu.append(time.process_time() - used)
+    return f"{median(wall):.3f} / {median(cpu):.3f}"
 
 
 def _plan(cell: Path) -> tuple[Run, dict[str, object]]:
@@ -92,8 +95,9 @@ def _solvable(tmp: Path) -> list[str]:
     import kitcomp
     from kitcomp.planning.reasons import explain_unsolvable, quick_reason
 
-    rows = ["| cell | parts | kits | quick check (s) | whole analysis (s) | kitcomp plan, end "
-            "to end (s) | the check's share |", "|---|---:|---:|---:|---:|---:|---:|"]
+    rows = ["| cell | parts | kits | quick check (wall / CPU s) | whole analysis (wall / CPU s) "
+            "| kitcomp plan, end to end (s) | the check's share |",
+            "|---|---:|---:|---:|---:|---:|---:|"]
     cells = [("a2b2c1", EXAMPLE, 12, 1)]
     for types, per_kit, kits in SIZES:
         cell = tmp / f"c{per_kit * kits}"
@@ -101,13 +105,13 @@ def _solvable(tmp: Path) -> list[str]:
         cells.append((f"{types}/{per_kit}/{kits}", cell, per_kit * kits, kits))
     for name, cell, parts, kits in cells:
         model = kitcomp.load(cell)
-        quick = _seconds(lambda m=model: quick_reason(m))
-        whole = _seconds(lambda m=model: explain_unsolvable(m))
+        quick = _seconds(partial(quick_reason, model))
+        whole = _seconds(partial(explain_unsolvable, model))
         r, doc = _plan(cell)
         times = doc.get("times", {})
         assert isinstance(times, dict) and doc.get("status") == "solved", (name, r.code)
         share = float(times.get("explain", 0.0)) / r.seconds
-        rows.append(f"| {name} | {parts:,} | {kits} | {quick:.3f} | {whole:.3f} | "
+        rows.append(f"| {name} | {parts:,} | {kits} | {quick} | {whole} | "
                     f"{r.seconds:.2f} | {share:.1%} |")
         print(rows[-1], flush=True)
     return rows
