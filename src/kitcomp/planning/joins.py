@@ -8,8 +8,8 @@ kit's conditions and a part's are not multiplied out: a take-part step for any o
 one row per part. Negative literals are not looked at (so the bindings over-approximate), and
 a comparison is kept when the ranges of its sides allow it (`Facts.range`).
 
-This is the grounding of the relaxed analysis (kitcomp.planning.relaxed) and of the counting
-bounds (kitcomp.planning.bounds): nothing is ground that no caller asks for.
+This is the grounding of the relaxed analysis (kitcomp.planning.relaxed) and of the chains of
+missing supports (kitcomp.planning.supports): nothing is ground that no caller asks for.
 """
 
 from __future__ import annotations
@@ -158,11 +158,10 @@ def allowed(facts: Facts, c: Comparison, binding: Mapping[str, str] | None = Non
 
 @dataclass(frozen=True)
 class Part:
-    """The bindings of one component: rows over `variables`; `key` names it for caches."""
+    """The bindings of one component: rows over `variables`."""
 
     variables: Row
     rows: frozenset[Row]
-    key: tuple[object, ...]
 
 
 @dataclass(frozen=True)
@@ -173,19 +172,12 @@ class Bindings:
     parts: tuple[Part, ...]
     across: tuple[Comparison, ...]
 
-    def part_of(self, variable: str) -> Part | None:
-        """The part binding `variable` (None: it is fixed, or not kept)."""
-        return next((p for p in self.parts if variable in p.variables), None)
 
-
-Cache = dict[tuple[object, ...], Part]
-
-
-def solve(shape: Shape, facts: Facts, fixed: Mapping[str, str], keep: Iterable[str],
-          cache: Cache | None = None) -> Bindings | None:
+def solve(shape: Shape, facts: Facts, fixed: Mapping[str, str], keep: Iterable[str]
+          ) -> Bindings | None:
     """The bindings of the action's other parameters with `fixed` given, over `facts`: None when
     there is none; else a Part per component of the literals (the literals that share a free
-    variable) that binds a variable of `keep`. `cache` may be given while the facts stay."""
+    variable) that binds a variable of `keep`."""
     wanted = set(keep) - set(fixed)
     free_lits = []
     for i, (predicate, args) in enumerate(shape.literals):
@@ -206,18 +198,11 @@ def solve(shape: Shape, facts: Facts, fixed: Mapping[str, str], keep: Iterable[s
     parts = []
     for lits, cmps, variables in groups:
         kept = tuple(sorted(variables & wanted))
-        key = (shape.name, lits, cmps, kept,
-               tuple(sorted((v, fixed[v]) for v in _mentioned(shape, lits, cmps) if v in fixed)))
-        part = cache.get(key) if cache is not None else None
-        if part is None:
-            rows = _join(shape, facts, fixed, lits, cmps, variables, kept)
-            part = Part(kept, frozenset(rows), key)
-            if cache is not None:
-                cache[key] = part
-        if not part.rows:
+        rows = _join(shape, facts, fixed, lits, cmps, variables, kept)
+        if not rows:
             return None
         if kept:
-            parts.append(part)
+            parts.append(Part(kept, frozenset(rows)))
     return Bindings(tuple(parts), tuple(shape.comparisons[i] for i in across))
 
 

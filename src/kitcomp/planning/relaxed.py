@@ -37,10 +37,6 @@ class Relaxed:
     model: Compiled
     facts: Facts
     shapes: tuple[Shape, ...]
-    #: Predicates some action adds or deletes.
-    fluent: frozenset[str]
-    #: Functions some action changes.
-    changing: frozenset[str]
 
 
 def relax(model: Compiled) -> Relaxed:
@@ -64,11 +60,7 @@ def relax(model: Compiled) -> Relaxed:
         for k in sorted(dirty):
             changed |= _fire(shapes[k], facts, asked)
         dirty = {k for name in changed for k in readers.get(name, ())}
-    fluent = frozenset(e.atom.predicate for a in domain.actions for e in a.effect
-                       if isinstance(e, Literal))
-    changing = frozenset(e.term.function for a in domain.actions for e in a.effect
-                         if isinstance(e, NumericEffect))
-    return Relaxed(model, facts, shapes, fluent, changing)
+    return Relaxed(model, facts, shapes)
 
 
 def _fire(shape: Shape, facts: Facts, asked: set[str]) -> set[str]:
