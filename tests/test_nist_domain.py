@@ -208,9 +208,11 @@ def test_bad_input_in_nists_dialect_is_one_error_naming_the_iri(case: str,
 
 
 @pytest.mark.parametrize(("prop", "value", "datatype", "said"), [
-    ("hasFunctionToDecimalBool_DecimalNumber", "NaN", "decimal", "'nan'"),
-    ("hasFunctionToDecimalBool_DecimalNumber", "1e400", "double", "'inf'"),
-    ("hasActionParameterSet_ActionParameterPosition", "INF", "double", "'inf'"),
+    ("hasFunctionToDecimalBool_DecimalNumber", "NaN", "decimal", "'NaN' is not a finite number"),
+    ("hasFunctionToDecimalBool_DecimalNumber", "1e400", "double",
+     "'1e400' is beyond the largest number a planner holds"),
+    ("hasActionParameterSet_ActionParameterPosition", "INF", "double",
+     "'INF' is not a finite number"),
 ])
 def test_a_number_that_is_not_finite_is_refused_naming_the_iri(
         prop: str, value: str, datatype: str, said: str, tmp_path: Path) -> None:
@@ -222,7 +224,7 @@ def test_a_number_that_is_not_finite_is_refused_naming_the_iri(
     errors = "".join(ln for ln in result.stderr.splitlines(keepends=True)
                      if not ln.startswith("kitcomp: warning: "))  # NIST's comment lines, imports
     line = refusal(errors, result.stdout, result.exit_code, files[1], None,
-                   (f"{prop} {said} is not a finite number",))
+                   (f"{prop} {said}",))
     assert f"<{KTW}" in line
     nothing_in(out)
 

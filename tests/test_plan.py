@@ -306,9 +306,20 @@ def test_lifted_does_not_apply_without_parts(a2b2c1: Compiled) -> None:
 
     from kitcomp.planning.lifted import abstraction
 
-    domain = a2b2c1.domain
-    types = tuple(t for t in domain.types if t.name != "Part")
-    no_parts = Compiled(replace(domain, types=types), a2b2c1.problem)
+    def rename(t: str) -> str:
+        return "Widget" if t == "Part" else t
+
+    domain, problem = a2b2c1.domain, a2b2c1.problem
+    types = tuple(sorted((replace(t, name=rename(t.name)) for t in domain.types),
+                         key=lambda t: t.name))
+    no_parts = Compiled(replace(
+        domain, types=types,
+        predicates=tuple(replace(p, params=tuple(map(rename, p.params)))
+                         for p in domain.predicates),
+        actions=tuple(replace(a, parameters=tuple(replace(p, type=rename(p.type))
+                                                   for p in a.parameters))
+                      for a in domain.actions)),
+        replace(problem, objects=tuple(replace(o, type=rename(o.type)) for o in problem.objects)))
     with pytest.raises(PlanningError, match="needs a Part class"):
         abstraction(no_parts)
     ab = abstraction(a2b2c1)

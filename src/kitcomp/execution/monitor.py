@@ -22,6 +22,7 @@ from kitcomp.execution.store import Checkpoint, Store
 from kitcomp.execution.twin import twin_for
 from kitcomp.model import Comparison, Compiled, Domain
 from kitcomp.model.knowledge import Knowledge
+from kitcomp.model.numbers import Number, number_text
 from kitcomp.model.plan import PlanResult, PlanStep
 from kitcomp.model.scene import Scene
 from kitcomp.model.state import State, apply, comparison_holds, side_value
@@ -202,8 +203,8 @@ class Monitor:
         return self.report
 
 
-def _value(value: float | None) -> str:
-    return "undefined" if value is None else f"{value:g}"
+def _value(value: Number | None) -> str:
+    return "undefined" if value is None else number_text(value)
 
 
 def initial_state(model: Compiled) -> State:

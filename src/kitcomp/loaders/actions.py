@@ -18,6 +18,7 @@ from kitcomp.model import (
     NumericEffect,
     Parameter,
 )
+from kitcomp.model.numbers import number_text
 from kitcomp.model.primitive import KINDS, Primitive
 from kitcomp.model.soap import UPDATES, condition_key, effect_key
 
@@ -99,7 +100,8 @@ def _parameters(schema: Schema, action: str) -> list[tuple[str, str]]:
     for param in params:
         position = occ.number(graph, param, v.PARAMETER_POSITION, "hasParameter_Position")
         if position != int(position) or position < 1 or int(position) in placed:
-            raise ModelError(f"hasParameter_Position {position:g} is not a new whole number ≥ 1",
+            raise ModelError(f"hasParameter_Position {number_text(position)} is not a new whole "
+                             "number ≥ 1",
                              occ.where(graph, param))
         placed[int(position)] = (_kitting_type(schema, param), param)
     return [placed[k] for k in sorted(placed)]

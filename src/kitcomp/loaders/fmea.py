@@ -10,6 +10,7 @@ from kitcomp.loaders.graph import Lit, local_name
 from kitcomp.loaders.schema import Schema
 from kitcomp.model import Atom, Domain, Literal
 from kitcomp.model.fmea import FailureMode
+from kitcomp.model.numbers import number_text
 
 FMEA = "https://kitcomp.org/ontologies/fmea#"
 FAILURE_MODE = FMEA + "FailureMode"
@@ -32,7 +33,8 @@ def _rating(schema: Schema, iri: str, name: str) -> int:
     value = occ.number(schema.graph, iri, FMEA + f"hasFailureMode_{name}",
                        f"hasFailureMode_{name}")
     if value != int(value) or not 1 <= value <= 10:
-        raise ModelError(f"hasFailureMode_{name} {value:g} is not a whole number from 1 to 10",
+        raise ModelError(f"hasFailureMode_{name} {number_text(value)} is not a whole number "
+                         "from 1 to 10",
                          schema.where(iri))
     return int(value)
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from collections import defaultdict
 from collections.abc import Iterable, Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 RDF = "http://www.w3.org/1999/02/22-rdf-syntax-ns#"
 RDFS = "http://www.w3.org/2000/01/rdf-schema#"
@@ -19,10 +19,15 @@ RDF_TYPE = RDF + "type"
 
 @dataclass(frozen=True)
 class Lit:
-    """A literal: its value (str, int, float or bool) and datatype IRI or language tag."""
+    """A literal: its value (str, int, float or bool) and datatype IRI or language tag.
+
+    `lexical` is the literal as written, where a number's value (a float) may not say it
+    exactly: numeric fluents read it (kitcomp.model.numbers.exact), geometry reads `value`.
+    """
 
     value: str | int | float | bool
     datatype: str = ""
+    lexical: str = field(default="", compare=False)
 
 
 Term = str | Lit

@@ -18,6 +18,7 @@ from kitcomp.model import (
     Literal,
     Problem,
 )
+from kitcomp.model.numbers import Number, number_text
 from kitcomp.model.soap import condition_key
 
 _PREDICATE_PROPS = {v.PREDICATE_TARGET, v.PREDICATE_REFERENCE}
@@ -114,9 +115,9 @@ def _is_kind(graph: Graph, iri: str, kinds: Container[str], props: set[str]) -> 
 
 def _init_facts(
     schema: Schema, graph: Graph, table: dict[str, occ.Binding]
-) -> tuple[list[Atom], dict[FunctionTerm, float]]:
+) -> tuple[list[Atom], dict[FunctionTerm, Number]]:
     atoms: list[Atom] = []
-    values: dict[FunctionTerm, float] = {}
+    values: dict[FunctionTerm, Number] = {}
     for iri in graph.iter_subjects():
         if _is_kind(graph, iri, schema.predicates, _PREDICATE_PROPS):
             atoms.append(occ.atom(schema, graph, iri, table, _INIT_ROLE))
@@ -126,7 +127,7 @@ def _init_facts(
             if term in values and values[term] != value:
                 raise ModelError(
                     f"two initial values for ({term.function} {' '.join(term.args)}): "
-                    f"{values[term]:g} and {value:g}",
+                    f"{number_text(values[term])} and {number_text(value)}",
                     occ.where(graph, iri),
                 )
             values[term] = value

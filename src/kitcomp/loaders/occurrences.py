@@ -13,6 +13,7 @@ from kitcomp.loaders import vocab as v
 from kitcomp.loaders.graph import Graph, Lit, local_name
 from kitcomp.loaders.schema import Kind, Schema
 from kitcomp.model import MAX_PREDICATE_ARITY, Atom, Comparison, FunctionTerm
+from kitcomp.model.numbers import Number, exact, shown, unholdable
 
 
 @dataclass(frozen=True)
@@ -152,18 +153,33 @@ def comparison(
 
 def one_literal(graph: Graph, iri: str, prop: str, label: str) -> str | int | float | bool:
     """The single literal value of `prop` on `iri`."""
+    return _one(graph, iri, prop, label).value
+
+
+def _one(graph: Graph, iri: str, prop: str, label: str) -> Lit:
     values = [o for o in graph.objects(iri, prop) if isinstance(o, Lit)]
     if len(values) != 1:
         raise ModelError(f"has {len(values)} {label} values; exactly 1 needed", where(graph, iri))
-    return values[0].value
+    return values[0]
 
 
-def number(graph: Graph, iri: str, prop: str, label: str) -> float:
-    """The single numeric value of `prop` on `iri`."""
-    value = one_literal(graph, iri, prop, label)
-    if isinstance(value, bool):
-        raise ModelError(f"{label} must be a number, not {value}", where(graph, iri))
+def number(graph: Graph, iri: str, prop: str, label: str) -> Number:
+    """The single numeric value of `prop` on `iri`, exactly as written; refused when it is no
+    finite number or one a planner cannot hold (kitcomp.model.numbers)."""
+    found = _one(graph, iri, prop, label)
+    if isinstance(found.value, bool):
+        raise ModelError(f"{label} must be a number, not {found.value}", where(graph, iri))
+    return checked_number(found.lexical or found.value, label, where(graph, iri))
+
+
+def checked_number(value: str | int | float, label: str, at: str) -> Number:
+    """`value` as an exact number a planner holds; ModelError at `at` otherwise, naming the
+    number as written: `hasFunction_Value '1e400' is beyond the largest number ...`."""
     try:
-        return float(value)
-    except ValueError:
-        raise ModelError(f"{label} must be a number, not {value!r}", where(graph, iri)) from None
+        found = exact(value)
+    except ValueError as e:
+        raise ModelError(f"{label} {e}", at) from None
+    wrong = unholdable(found)
+    if wrong:
+        raise ModelError(f"{label} {shown(str(value))} {wrong}", at)
+    return found

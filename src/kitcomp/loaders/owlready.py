@@ -10,14 +10,19 @@ from __future__ import annotations
 import html
 import io
 import re
-from collections.abc import Callable
+import threading
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from typing import Any
 
 from kitcomp.errors import LoadError
-from kitcomp.loaders.graph import Lit, Term, Triple
+from kitcomp.loaders.graph import OWL, XSD, Lit, Term, Triple, local_name
 
 _LABEL = {"rdfxml": "RDF/XML", "ntriples": "N-Triples"}
 _BATCH = 100_000
+#: The datatypes whose literals owlready2's parsers turn into Python floats.
+_FLOATS = frozenset({XSD + "decimal", XSD + "double", XSD + "float", OWL + "real"})
+_PARSING = threading.Lock()
 #: expat's words for a file that stops early, said plainly.
 _XML_REASONS = {
     "no element found": "the file ends before its elements are closed (is it cut short?)",
@@ -50,14 +55,24 @@ class _Collector:
             raise ValueError(" ".join(str(a) for a in batch))
 
 
-def _parser(syntax: str) -> Callable[[Any, _Collector], None]:
+class _BadNumber(ValueError):
+    """A literal of a floating datatype whose text is no number of that datatype."""
+
+    def __init__(self, subject: str, prop: str, text: str, datatype: str) -> None:
+        super().__init__(f"<{subject}>: {local_name(prop)} value {text!r} is not a valid "
+                         f"xsd:{local_name(datatype)}")
+        self.text = text
+
+
+def _parser(syntax: str) -> tuple[Callable[[Any, _Collector], None], Any]:
+    """The parse function for `syntax`, and the module whose FLOAT_DATATYPES it reads."""
     try:
         import owlready2_optimized as fast
     except ImportError:
         fast = None
     if fast is not None:
         function = fast.parse_rdfxml if syntax == "rdfxml" else fast.parse_ntriples
-        return lambda f, sink: function(f, sink, "", _BATCH)
+        return (lambda f, sink: function(f, sink, "", _BATCH)), fast
     if syntax != "rdfxml":
         raise LoadError("N-Triples needs owlready2's compiled parser; use RDF/XML or Turtle")
     from owlready2 import rdfxml_2_ntriples
@@ -67,7 +82,23 @@ def _parser(syntax: str) -> Callable[[Any, _Collector], None]:
             f, lambda *t: sink.objs.append(t), lambda *t: sink.datas.append(t), None, None, ""
         )
 
-    return pure
+    return pure, rdfxml_2_ntriples
+
+
+@contextmanager
+def _numbers_as_written(module: Any) -> Iterator[None]:
+    """owlready2's parsers turn a literal of a floating datatype (xsd:decimal, xsd:double)
+    into a Python float as they read it, and so lose the number as written (1e-400 becomes 0,
+    0.30000000000000005 becomes 0.30000000000000004); they look those datatypes up in their
+    module's FLOAT_DATATYPES set at every literal. While kitcomp parses, that set is empty, so
+    the text comes through and `_triples` converts it, keeping it beside the float."""
+    with _PARSING:
+        saved = set(module.FLOAT_DATATYPES)
+        module.FLOAT_DATATYPES.clear()
+        try:
+            yield
+        finally:
+            module.FLOAT_DATATYPES.update(saved)
 
 
 def parse(data: bytes, syntax: str, source: str, blank_prefix: str,
@@ -81,8 +112,14 @@ def parse(data: bytes, syntax: str, source: str, blank_prefix: str,
     import owlready2
 
     sink = _Collector()
+    parse_file, module = _parser(syntax)
     try:
-        _parser(syntax)(io.BytesIO(data), sink)
+        with _numbers_as_written(module):
+            parse_file(io.BytesIO(data), sink)
+        return _triples(sink, blank_prefix)
+    except _BadNumber as e:
+        line = _line_of(data, e.text) if written_as is None else 0
+        raise LoadError(f"line {line}: {e}" if line else str(e), source) from None
     except owlready2.OwlReadyOntologyParsingError as e:
         if written_as is not None:
             raise LoadError(_converted_message(e, data, written_as), source) from None
@@ -91,7 +128,15 @@ def parse(data: bytes, syntax: str, source: str, blank_prefix: str,
         if written_as is not None:
             raise LoadError(f"not valid {written_as} ({_detail(e)})", source) from None
         raise LoadError(f"not valid {_LABEL[syntax]} ({_detail(e)})", source) from None
-    return _triples(sink, blank_prefix)
+
+
+def _line_of(data: bytes, text: str) -> int:
+    """The first line holding the literal `text` (RDF/XML or N-Triples), or 0."""
+    wanted = (f">{html.escape(text, quote=False)}<".encode(), f'"{text}"'.encode())
+    for number, line in enumerate(data.split(b"\n"), start=1):
+        if any(w in line for w in wanted):
+            return number
+    return 0
 
 
 def _detail(error: BaseException) -> str:
@@ -171,5 +216,10 @@ def _triples(sink: _Collector, blank_prefix: str) -> list[Triple]:
     triples: list[Triple] = [(node(s), p, node(o)) for s, p, o in sink.objs]
     for s, p, o, d in sink.datas:
         value: Term = Lit(o, d if isinstance(d, str) else "")
+        if d in _FLOATS and isinstance(o, str):
+            try:
+                value = Lit(float(o), d, o.strip())
+            except ValueError:
+                raise _BadNumber(node(s), p, o, d) from None
         triples.append((node(s), p, value))
     return triples

@@ -191,7 +191,7 @@ def class_iri(text: str, default_ns: str) -> str:
 def literal(text: str, xsd_type: str) -> Lit:
     """The literal an element of built-in type `xsd_type` holds."""
     if xsd_type in _FLOATS:
-        return Lit(float(text), XSD + xsd_type)
+        return Lit(float(text), XSD + xsd_type, text.strip())
     if xsd_type in _INTEGERS:
         return Lit(int(text), XSD + xsd_type)
     if xsd_type == "boolean":

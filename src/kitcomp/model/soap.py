@@ -2,13 +2,18 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
+from fractions import Fraction
 
 from kitcomp.model.classes import ClassTree
 from kitcomp.model.kitting import KittingClass
+from kitcomp.model.numbers import Number, exact
 from kitcomp.model.primitive import Primitive
+from kitcomp.model.text import PLAIN, Naming, number, sexp
 
+#: The root type of PDDL, which every type is under.
+OBJECT = "object"
 COMPARATORS = ("<", "<=", "=", ">=", ">")
 UPDATES = ("assign", "decrease", "increase")
 MAX_PREDICATE_ARITY = 2
@@ -47,9 +52,9 @@ class Atom:
     predicate: str
     args: tuple[str, ...] = ()
 
-    def text(self) -> str:
+    def text(self, names: Naming = PLAIN) -> str:
         """`(part-location-partstray part_a_1 parts_tray_a)`, as messages show it."""
-        return f"({' '.join((self.predicate, *self.args))})"
+        return sexp(names.predicate(self.predicate), map(names.arg, self.args))
 
 
 @dataclass(frozen=True, order=True)
@@ -59,9 +64,10 @@ class Literal:
     atom: Atom
     positive: bool = True
 
-    def text(self) -> str:
+    def text(self, names: Naming = PLAIN) -> str:
         """`(p a b)` or `(not (p a b))`, as messages show it."""
-        return self.atom.text() if self.positive else f"(not {self.atom.text()})"
+        atom = self.atom.text(names)
+        return atom if self.positive else f"(not {atom})"
 
 
 @dataclass(frozen=True, order=True)
@@ -71,28 +77,37 @@ class FunctionTerm:
     function: str
     args: tuple[str, ...]
 
-    def text(self) -> str:
+    def text(self, names: Naming = PLAIN) -> str:
         """`(quantity-of-parts-in-partstray parts_tray_a)`, as messages show it."""
-        return f"({' '.join((self.function, *self.args))})"
+        return sexp(names.function(self.function), map(names.arg, self.args))
+
+    def equals_text(self, value: Number, names: Naming = PLAIN) -> str:
+        """`(= (quantity-kit kit_1 tray_a) 2)`: the term's value, as an init states it."""
+        return f"(= {self.text(names)} {number(value)})"
 
 
-#: A side of a comparison: a function term or a constant.
-Numeric = FunctionTerm | float
+#: A side of a comparison: a function term or a constant (exact: kitcomp.model.numbers).
+Numeric = FunctionTerm | Number
 
 
 def numeric_key(side: Numeric) -> tuple[object, ...]:
     """Sort key of a comparison side: constants first, then terms by name and arguments."""
     if isinstance(side, FunctionTerm):
         return (1, side.function, side.args)
-    return (0, float(side))
+    return (0, side)
+
+
+def side_text(side: Numeric, names: Naming = PLAIN) -> str:
+    """A comparison side as PDDL writes it: a term, or a number exactly."""
+    return side.text(names) if isinstance(side, FunctionTerm) else number(side)
 
 
 def _side(side: object) -> Numeric:
     if isinstance(side, FunctionTerm):
         return side
-    if isinstance(side, bool) or not isinstance(side, int | float):
+    if isinstance(side, bool) or not isinstance(side, int | float | Fraction):
         raise ValueError(f"a comparison side must be a function term or a number: {side!r}")
-    return float(side)
+    return exact(side)
 
 
 @dataclass(frozen=True)
@@ -113,11 +128,20 @@ class Comparison:
         """The function terms among its two sides."""
         return tuple(s for s in (self.left, self.right) if isinstance(s, FunctionTerm))
 
-    def text(self) -> str:
+    def text(self, names: Naming = PLAIN) -> str:
         """`(< (quantity-kit kit_1 tray_a) 4)`, as messages show it."""
-        sides = [s.text() if isinstance(s, FunctionTerm) else f"{s:g}"
-                 for s in (self.left, self.right)]
-        return f"({self.comparator} {sides[0]} {sides[1]})"
+        return (f"({self.comparator} {side_text(self.left, names)} "
+                f"{side_text(self.right, names)})")
+
+    def seen_text(self, value: Callable[[FunctionTerm], Number | None]) -> str:
+        """The comparison with the values its terms had: `(< (quantity-kit kit_1 tray_a)
+        (capacity-kit kit_1 tray_a)) [(quantity-kit kit_1 tray_a) is 2, (capacity-kit kit_1
+        tray_a) is 2]`."""
+        seen = []
+        for term in self.terms():
+            found = value(term)
+            seen.append(f"{term.text()} is {'undefined' if found is None else number(found)}")
+        return f"{self.text()} [{', '.join(seen)}]"
 
 
 @dataclass(frozen=True, order=True)
@@ -126,11 +150,16 @@ class NumericEffect:
 
     update: str
     term: FunctionTerm
-    value: float
+    value: Number
 
     def __post_init__(self) -> None:
         if self.update not in UPDATES:
             raise ValueError(f"unknown numeric update {self.update!r}")
+        object.__setattr__(self, "value", exact(self.value))
+
+    def text(self, names: Naming = PLAIN) -> str:
+        """`(increase (quantity-kit kit_1 tray_a) 1)`, as PDDL writes it."""
+        return f"({self.update} {self.term.text(names)} {number(self.value)})"
 
 
 Condition = Literal | Comparison
@@ -182,16 +211,22 @@ class Action:
         raise KeyError(name)
 
 
+def uses(item: Condition | EffectItem) -> Iterator[tuple[str, str, tuple[str, ...]]]:
+    """What a condition or effect names: ("predicate" or "function", name, arguments)."""
+    if isinstance(item, Literal):
+        yield "predicate", item.atom.predicate, item.atom.args
+    elif isinstance(item, Comparison):
+        for term in item.terms():
+            yield "function", term.function, term.args
+    else:
+        yield "function", item.term.function, item.term.args
+
+
 def _variables(*groups: Iterable[Condition | EffectItem]) -> Iterator[str]:
     for group in groups:
         for item in group:
-            if isinstance(item, Literal):
-                yield from item.atom.args
-            elif isinstance(item, Comparison):
-                for term in item.terms():
-                    yield from term.args
-            else:
-                yield from item.term.args
+            for _, _, args in uses(item):
+                yield from args
 
 
 @dataclass(frozen=True)
@@ -222,6 +257,41 @@ class Domain:
         object.__setattr__(self, "_predicates", {p.name: p for p in self.predicates})
         object.__setattr__(self, "_functions", {f.name: f for f in self.functions})
         object.__setattr__(self, "_actions", {a.name: a for a in self.actions})
+        self._check_types()
+        for action in self.actions:
+            for item in (*action.precondition, *action.effect):
+                self.check_use(item, f"action {action.name}")
+
+    def _check_types(self) -> None:
+        """Every parameter of a predicate, function or action is of a declared type."""
+        declared = {t.name for t in self.types} | {OBJECT}
+        typed: list[tuple[str, tuple[str, ...]]] = [
+            (f"predicate {p.name}", p.params) for p in self.predicates]
+        typed += [(f"function {f.name}", f.params) for f in self.functions]
+        typed += [(f"action {a.name}", tuple(p.type for p in a.parameters)) for a in self.actions]
+        for owner, params in typed:
+            for t in params:
+                if t not in declared:
+                    raise ValueError(f"{owner} takes a parameter of type {t}, which the domain "
+                                     "does not declare")
+
+    def check_use(self, item: Condition | EffectItem, owner: str) -> None:
+        """ValueError unless the predicates and functions `item` names are the domain's, each
+        with as many arguments as it takes (`owner` says where `item` is, for the message)."""
+        for kind, name, args in uses(item):
+            wrong = self.misuse(kind, name, len(args))
+            if wrong:
+                raise ValueError(f"{owner} uses {wrong}")
+
+    def misuse(self, kind: str, name: str, arity: int) -> str:
+        """'' when the domain declares `kind` ("predicate" or "function") `name` with `arity`
+        parameters, else what is wrong."""
+        found = (self._predicates if kind == "predicate" else self._functions).get(name)
+        if found is None:
+            return f"{kind} {name}, which the domain does not declare"
+        if len(found.params) != arity:
+            return f"{kind} {name} with {arity} argument(s); it takes {len(found.params)}"
+        return ""
 
     def predicate(self, name: str) -> PredicateDef:
         """The predicate kind called `name`; KeyError if there is none."""

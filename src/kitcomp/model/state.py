@@ -9,6 +9,7 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from typing import Any
 
+from kitcomp.model.numbers import Number, exact, number_text
 from kitcomp.model.problem import Problem
 from kitcomp.model.soap import (
     Action,
@@ -29,7 +30,7 @@ class State:
     """True atoms and the values of numeric terms."""
 
     atoms: set[Atom]
-    values: dict[FunctionTerm, float]
+    values: dict[FunctionTerm, Number]
 
     @classmethod
     def initial(cls, problem: Problem) -> State:
@@ -41,15 +42,17 @@ class State:
         return State(set(self.atoms), dict(self.values))
 
     def to_json(self) -> dict[str, Any]:
-        """Sorted lists: atoms as [predicate, args...], values as [function, args..., value]."""
+        """Sorted lists: atoms as [predicate, args...], values as [function, args..., value]; a
+        value is a JSON number when whole, else its exact decimal as a string ("0.3")."""
         return {"atoms": sorted([a.predicate, *a.args] for a in self.atoms),
-                "values": sorted([t.function, *t.args, v] for t, v in self.values.items())}
+                "values": [[t.function, *t.args, v if isinstance(v, int) else number_text(v)]
+                           for t, v in sorted(self.values.items())]}
 
     @classmethod
     def from_json(cls, doc: dict[str, Any]) -> State:
         """The state `to_json` wrote."""
         return cls({Atom(a[0], tuple(a[1:])) for a in doc["atoms"]},
-                   {FunctionTerm(v[0], tuple(v[1:-1])): float(v[-1]) for v in doc["values"]})
+                   {FunctionTerm(v[0], tuple(v[1:-1])): exact(v[-1]) for v in doc["values"]})
 
 
 def ground_atom(atom: Atom, binding: Binding) -> Atom:
@@ -71,13 +74,13 @@ def ground_condition(c: Condition, binding: Binding) -> Condition:
     return Comparison(c.comparator, sides[0], sides[1])
 
 
-def compare(comparator: str, left: float, right: float) -> bool:
+def compare(comparator: str, left: Number, right: Number) -> bool:
     """`left comparator right` for the PDDL comparators."""
     return {"<": left < right, "<=": left <= right, "=": left == right, ">=": left >= right,
             ">": left > right}[comparator]
 
 
-def side_value(state: State, side: Numeric, binding: Binding | None = None) -> float | None:
+def side_value(state: State, side: Numeric, binding: Binding | None = None) -> Number | None:
     """The value of a comparison side: a constant, or a term's value (None when undefined)."""
     if not isinstance(side, FunctionTerm):
         return side
@@ -120,6 +123,6 @@ def apply(state: State, action: Action, binding: Binding, *,
 def _update(state: State, updates: Iterable[NumericEffect], binding: Binding) -> None:
     for u in updates:
         term = ground_term(u.term, binding)
-        old = state.values.get(term, 0.0)
+        old = state.values.get(term, 0)
         state.values[term] = {"increase": old + u.value, "decrease": old - u.value,
                               "assign": u.value}[u.update]

@@ -12,27 +12,11 @@ from pathlib import Path
 from typing import TextIO
 
 from kitcomp.fileio import write_texts
-from kitcomp.model import (
-    Action,
-    Atom,
-    Compiled,
-    Condition,
-    Domain,
-    EffectItem,
-    FunctionTerm,
-    KittingClass,
-    Literal,
-    Numeric,
-    NumericEffect,
-    Problem,
-)
+from kitcomp.model import Action, Compiled, Domain, KittingClass, Literal, Problem
+from kitcomp.model.text import Naming
 from kitcomp.pddl.names import NameMap, Names
 
 OBJECTS_PER_LINE = 8
-
-
-def _number(value: float) -> str:
-    return str(int(value)) if float(value).is_integer() else repr(float(value))
 
 
 def _vars(types: Iterable[str]) -> list[str]:
@@ -48,40 +32,13 @@ def _vars(types: Iterable[str]) -> list[str]:
     return names
 
 
-class _Writer:
-    """Text of terms and formulas, with the name maps of one model."""
+def _naming(names: Names, variables: bool) -> Naming:
+    """Names as the PDDL text writes them; arguments as `?variables` in actions."""
+    def arg(name: str) -> str:
+        return f"?{name}"
 
-    def __init__(self, names: Names, variables: bool) -> None:
-        self.names = names
-        self.variables = variables
-
-    def arg(self, name: str) -> str:
-        return f"?{name}" if self.variables else self.names.objects.pddl(name)
-
-    def atom(self, atom: Atom) -> str:
-        parts = [self.names.predicates.pddl(atom.predicate), *map(self.arg, atom.args)]
-        return f"({' '.join(parts)})"
-
-    def literal(self, lit: Literal) -> str:
-        return self.atom(lit.atom) if lit.positive else f"(not {self.atom(lit.atom)})"
-
-    def term(self, term: FunctionTerm) -> str:
-        parts = [self.names.functions.pddl(term.function), *map(self.arg, term.args)]
-        return f"({' '.join(parts)})"
-
-    def side(self, side: Numeric) -> str:
-        return self.term(side) if isinstance(side, FunctionTerm) else _number(side)
-
-    def condition(self, item: Condition) -> str:
-        if isinstance(item, Literal):
-            return self.literal(item)
-        return f"({item.comparator} {self.side(item.left)} {self.side(item.right)})"
-
-    def effect(self, item: EffectItem) -> str:
-        if isinstance(item, Literal):
-            return self.literal(item)
-        assert isinstance(item, NumericEffect)
-        return f"({item.update} {self.term(item.term)} {_number(item.value)})"
+    return Naming(names.predicates.pddl, names.functions.pddl, names.actions.pddl,
+                  arg if variables else names.objects.pddl)
 
 
 def _conjunction(out: TextIO, items: list[str], indent: str) -> None:
@@ -164,26 +121,26 @@ def write_domain(domain: Domain, out: TextIO, names: Names) -> None:
 
 
 def _write_action(out: TextIO, action: Action, names: Names) -> None:
-    w = _Writer(names, variables=True)
+    w = _naming(names, variables=True)
     out.write("\n")
     _comment(out, action.comment, "  ")
     out.write(f"  (:action {names.actions.pddl(action.name)}\n")
     params = _signature(((p.name, p.type) for p in action.parameters), names.types)
     out.write(f"    :parameters ({params})\n")
     out.write("    :precondition")
-    pre = [w.condition(c) for c in action.precondition]
+    pre = [c.text(w) for c in action.precondition]
     if pre:
         _conjunction(out, pre, "      ")
     else:
         out.write(" (and)")
     out.write("\n    :effect")
-    _conjunction(out, [w.effect(e) for e in action.effect], "      ")
+    _conjunction(out, [e.text(w) for e in action.effect], "      ")
     out.write(")\n")
 
 
 def write_problem(problem: Problem, out: TextIO, names: Names) -> None:
     """Write the PDDL problem of `problem` to `out`."""
-    w = _Writer(names, variables=False)
+    w = _naming(names, variables=False)
     out.write(f"(define (problem {problem.name})\n")
     out.write(f"  (:domain {problem.domain_name})\n")
     out.write("  (:objects\n")
@@ -197,11 +154,11 @@ def write_problem(problem: Problem, out: TextIO, names: Names) -> None:
             out.write(f"    {chunk} - {names.types.pddl(type_name)}\n")
     out.write("  )\n  (:init\n")
     for atom in problem.init:
-        out.write(f"    {w.atom(atom)}\n")
+        out.write(f"    {atom.text(w)}\n")
     for term, value in problem.values:
-        out.write(f"    (= {w.term(term)} {_number(value)})\n")
+        out.write(f"    {term.equals_text(value, w)}\n")
     out.write("  )\n  (:goal")
-    _conjunction(out, [w.condition(c) for c in problem.goal], "    ")
+    _conjunction(out, [c.text(w) for c in problem.goal], "    ")
     out.write(")\n)\n")
 
 

@@ -39,6 +39,7 @@ from kitcomp.model import (
     PredicateDef,
     Problem,
 )
+from kitcomp.model.numbers import Number, exact, shown, unholdable
 from kitcomp.model.soap import condition_key, effect_key
 
 OBJECT = "object"
@@ -83,7 +84,10 @@ def read_pddl(domain_text: str, problem_text: str, *, domain_where: str = "domai
     domain = _domain(_parse(DomainParser(), domain_text, domain_where), domain_where)
     problem = _problem(_parse(ProblemParser(), problem_text, problem_where), domain,
                        problem_where)
-    return Compiled(domain, problem)
+    try:
+        return Compiled(domain, problem)
+    except ValueError as e:  # the problem uses what its domain does not declare
+        raise _fail(str(e), problem_where) from None
 
 
 # ------------------------------------------------------------------------------------- domain
@@ -165,11 +169,23 @@ def _numeric(expr: Any, where: str) -> Numeric:
     from pddl.logic.functions import NumericFunction, NumericValue
 
     if isinstance(expr, NumericValue):
-        return float(expr.value)
+        return _number(expr.value, where)
     if isinstance(expr, NumericFunction):
         return FunctionTerm(str(expr.name), tuple(_name(t) for t in expr.terms))
     raise _fail(f"unsupported numeric expression {expr}: kitcomp reads function terms and "
                 "numbers only", where)
+
+
+def _number(value: Any, where: str) -> Number:
+    """A number of the text, exactly; LoadError for one a planner cannot hold as written."""
+    try:
+        found = exact(value)
+    except ValueError as e:
+        raise _fail(str(e), where) from None
+    wrong = unholdable(found)
+    if wrong:
+        raise _fail(f"the number {shown(str(value))} {wrong}", where)
+    return found
 
 
 def _comparator(formula: Any) -> str | None:
@@ -233,7 +249,7 @@ def _problem(parsed: Any, domain: Domain, where: str) -> Problem:
 
     objects = sorted(KittingObject(str(o.name), _type_of(o, where), "") for o in parsed.objects)
     atoms: set[Atom] = set()
-    values: dict[FunctionTerm, float] = {}
+    values: dict[FunctionTerm, Number] = {}
     for fact in parsed.init:
         atom = _atom(fact)
         if atom is not None:
@@ -242,7 +258,7 @@ def _problem(parsed: Any, domain: Domain, where: str) -> Problem:
               and isinstance(fact.operands[1], NumericValue)):
             term = _numeric(fact.operands[0], where)
             assert isinstance(term, FunctionTerm)
-            values[term] = float(fact.operands[1].value)
+            values[term] = _number(fact.operands[1].value, where)
         else:
             raise _fail(f"unsupported initial fact {fact}", where)
     goal = tuple(sorted(set(_conditions(parsed.goal, f"{where}: goal")), key=condition_key))

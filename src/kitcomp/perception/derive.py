@@ -15,6 +15,7 @@ from pathlib import Path
 from kitcomp.errors import ModelError
 from kitcomp.model.classes import ClassTree
 from kitcomp.model.derivation import BodyAtom, Instances, Origin, Rule
+from kitcomp.model.numbers import Number, exact, shown, unholdable
 from kitcomp.model.soap import (
     Atom,
     Comparison,
@@ -33,7 +34,7 @@ class Derived:
     """What the rules derived, and where each item came from."""
 
     facts: set[Atom] = field(default_factory=set)
-    values: dict[FunctionTerm, float] = field(default_factory=dict)
+    values: dict[FunctionTerm, Number] = field(default_factory=dict)
     goal: set[Literal | Comparison] = field(default_factory=set)
     origins: list[Origin] = field(default_factory=list)
 
@@ -79,8 +80,8 @@ class Rules:
             b = dict(zip(rule.args, head, strict=True))
             seen = {s[rule.value] for s in self.solve(rule.body, b)}
             term = FunctionTerm(rule.head, head)
-            out.values[term] = float(len(seen))
-            out.origins.append(Origin(f"(= {term.text()} {len(seen)})",
+            out.values[term] = len(seen)
+            out.origins.append(Origin(term.equals_text(len(seen)),
                                       f"{self._at(rule)}: counted {len(seen)}: {rule.text}"))
 
     def _value(self, rule: Rule, out: Derived) -> None:
@@ -91,14 +92,10 @@ class Rules:
             if not self._typed(args, params):
                 continue
             text = b[rule.value] if rule.value.startswith("?") else rule.value
-            try:
-                number = float(text)
-            except ValueError:
-                raise ModelError(f"{rule.value} is {text!r}, not a number: {rule.text}",
-                                 f"{self.where}: line {rule.line}") from None
+            number = self._number(rule, text)
             term = FunctionTerm(rule.head, args)
             out.values[term] = number
-            out.origins.append(Origin(f"(= {term.text()} {number:g})", self._said(rule, b)))
+            out.origins.append(Origin(term.equals_text(number), self._said(rule, b)))
 
     def _goal(self, rule: Rule, out: Derived) -> None:
         for b in self.solve(rule.body, {}):
@@ -118,6 +115,19 @@ class Rules:
             if item not in out.goal:
                 out.goal.add(item)
                 out.origins.append(Origin(f"goal {item.text()}", self._said(rule, b)))
+
+    def _number(self, rule: Rule, text: str) -> Number:
+        """The number `text` (read from an instance file or the rule), exactly."""
+        try:
+            found = exact(text)
+        except ValueError:
+            raise ModelError(f"{rule.value} is {text!r}, not a number: {rule.text}",
+                             f"{self.where}: line {rule.line}") from None
+        wrong = unholdable(found)
+        if wrong:
+            raise ModelError(f"{rule.value} is {shown(text)}, which {wrong}: {rule.text}",
+                             f"{self.where}: line {rule.line}")
+        return found
 
     # ------------------------------------------------------------------ solving
     def solve(self, body: tuple[BodyAtom, ...], binding: Binding) -> Iterator[Binding]:

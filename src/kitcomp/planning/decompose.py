@@ -48,6 +48,7 @@ from kitcomp.model import (
     Status,
 )
 from kitcomp.model.kitting import natural_key
+from kitcomp.model.numbers import Number
 from kitcomp.model.state import State, applicable, apply, comparison_holds
 from kitcomp.progress import Progress, silent
 
@@ -164,10 +165,10 @@ class _Buckets:
     def __init__(self, problem: Problem, scopes: _Scopes) -> None:
         self.scopes = scopes
         self.atoms: dict[_Scope, set[Atom]] = defaultdict(set)
-        self.values: dict[_Scope, dict[FunctionTerm, float]] = defaultdict(dict)
+        self.values: dict[_Scope, dict[FunctionTerm, Number]] = defaultdict(dict)
         self._file(problem.init, problem.values)
 
-    def _file(self, atoms: Iterable[Atom], values: Iterable[tuple[FunctionTerm, float]]) -> None:
+    def _file(self, atoms: Iterable[Atom], values: Iterable[tuple[FunctionTerm, Number]]) -> None:
         for atom in atoms:
             scope = self.scopes.of(atom.args)
             if scope is not None:
@@ -180,7 +181,7 @@ class _Buckets:
     def view(self, key: str) -> State:
         """The facts group `key` sees, as a state of their own."""
         atoms: set[Atom] = set()
-        values: dict[FunctionTerm, float] = {}
+        values: dict[FunctionTerm, Number] = {}
         for scope in self.scopes.scopes_of[key]:
             atoms |= self.atoms.get(scope, set())
             values.update(self.values.get(scope, {}))

@@ -29,6 +29,7 @@ from kitcomp.model import (
     Numeric,
     NumericEffect,
 )
+from kitcomp.model.numbers import Number
 from kitcomp.pddl.names import Names
 from kitcomp.pddl.plans import RawStep
 from kitcomp.planning.enhsp import Verdict
@@ -89,8 +90,8 @@ class _Builder:
 
         return [Parameter(f"x{i}", self.types[t], self.env) for i, t in enumerate(params, 1)]
 
-    def number(self, value: float) -> Any:
-        return self.em.Real(Fraction(repr(float(value))))
+    def number(self, value: Number) -> Any:
+        return self.em.Real(Fraction(value))
 
     def term(self, term: FunctionTerm, arg: Any) -> Any:
         return self.functions[term.function](*(arg(a) for a in term.args))

@@ -41,6 +41,7 @@ from kitcomp.model import (
     Problem,
 )
 from kitcomp.model.kitting import natural_key
+from kitcomp.model.numbers import Number
 from kitcomp.model.soap import condition_key, effect_key
 from kitcomp.model.state import State, applicable, apply
 from kitcomp.model.vocabulary import PART
@@ -165,20 +166,20 @@ def _lifted_action(a: Action, counted: dict[str, str], part_param: dict[str, int
     for c in a.precondition:
         if isinstance(c, Literal) and c.atom.predicate in counted:
             if c.positive:
-                pre.append(Comparison(">=", _count(c.atom, counted), 1.0))
+                pre.append(Comparison(">=", _count(c.atom, counted), 1))
             elif part_var is not None:
                 pre.append(Comparison("<", _count(c.atom, counted),
                                       FunctionTerm(size, (part_var,))))
             else:
-                pre.append(Comparison("<", _count(c.atom, counted), 1.0))
+                pre.append(Comparison("<", _count(c.atom, counted), 1))
         else:
             pre.append(c)
     held = {c.atom for c in a.precondition if isinstance(c, Literal) and c.positive}
-    pre += [Comparison(">=", _count(e.atom, counted), 1.0) for e in a.effect
+    pre += [Comparison(">=", _count(e.atom, counted), 1) for e in a.effect
             if isinstance(e, Literal) and not e.positive and e.atom.predicate in counted
             and e.atom not in held]
     effect: list[EffectItem] = [
-        NumericEffect("increase" if e.positive else "decrease", _count(e.atom, counted), 1.0)
+        NumericEffect("increase" if e.positive else "decrease", _count(e.atom, counted), 1)
         if isinstance(e, Literal) and e.atom.predicate in counted else e for e in a.effect]
     return Action(a.name, a.parameters, tuple(sorted(set(pre), key=condition_key)),
                   tuple(sorted(set(effect), key=effect_key)), a.iri, a.comment)
@@ -197,14 +198,13 @@ def _lifted_problem(model: Compiled, groups: dict[str, tuple[str, ...]],
             counts[FunctionTerm(counted[atom.predicate], args)] += 1
         else:
             plain.add(Atom(atom.predicate, args))
-    values: dict[FunctionTerm, float] = dict(problem.values)
+    values: dict[FunctionTerm, Number] = dict(problem.values)
     for predicate, function in counted.items():
         for args in _ground_args(model.domain, kept, model.domain.predicate(predicate).params):
-            values[FunctionTerm(function, args)] = float(counts.get(FunctionTerm(function, args),
-                                                                    0))
+            values[FunctionTerm(function, args)] = counts.get(FunctionTerm(function, args), 0)
     if size is not None:
         for token, members in groups.items():
-            values[FunctionTerm(size, (token,))] = float(len(members))
+            values[FunctionTerm(size, (token,))] = len(members)
     goal = tuple(_lifted_goal(g, token_of, counted) for g in problem.goal)
     return replace(problem, objects=tuple(kept), init=tuple(sorted(plain)),
                    values=tuple(sorted(values.items())), goal=goal)
@@ -223,7 +223,7 @@ def _lifted_goal(g: Literal | Comparison, token_of: dict[str, str],
     atom = Atom(g.atom.predicate, tuple(token_of.get(a, a) for a in g.atom.args))
     if atom.predicate not in counted:
         return Literal(atom, g.positive)
-    return Comparison(">=" if g.positive else "<", _count(atom, counted), 1.0)
+    return Comparison(">=" if g.positive else "<", _count(atom, counted), 1)
 
 
 # ------------------------------------------------------------------------------------- binding

@@ -19,6 +19,8 @@ Semantics, as PDDL 2.1 and unified-planning have them:
   rule), and increasing or decreasing it is an error. unified-planning refuses such problems
   outright; this validator checks them.
 
+Numbers are exact rationals (kitcomp.model.numbers), as PDDL means them: 0.1 + 0.1 + 0.1 is 0.3.
+
 Names are compared case-insensitively, as PDDL has them; messages use the plan's and the domain's
 spelling: `step 12 (take-part robot_1 part_a_1 ...): precondition (found-part part_a_1
 part_a_tray) is false`.
@@ -33,6 +35,7 @@ from dataclasses import dataclass
 
 from kitcomp.model import (
     Action,
+    Atom,
     Comparison,
     Compiled,
     FunctionTerm,
@@ -41,6 +44,7 @@ from kitcomp.model import (
     NumericEffect,
     PlanStep,
 )
+from kitcomp.model.numbers import Number
 from kitcomp.pddl.names import Names
 from kitcomp.pddl.plans import RawStep
 
@@ -48,13 +52,9 @@ OBJECT = "object"
 
 _Key = tuple[str, ...]                      # (predicate or function, object, ...), lower case
 _Spec = tuple[str, tuple[int, ...]]         # name, and the parameter each argument takes
-_Side = float | _Spec
-_COMPARE: dict[str, Callable[[float, float], bool]] = {
+_Side = Number | _Spec
+_COMPARE: dict[str, Callable[[Number, Number], bool]] = {
     "<": operator.lt, "<=": operator.le, "=": operator.eq, ">=": operator.ge, ">": operator.gt}
-
-
-def _number(value: float) -> str:
-    return str(int(value)) if float(value).is_integer() else repr(float(value))
 
 
 @dataclass(frozen=True)
@@ -77,7 +77,7 @@ class _Schema:
     pre: tuple[_Condition, ...]
     delete: tuple[_Spec, ...]
     add: tuple[_Spec, ...]
-    updates: tuple[tuple[str, _Spec, float], ...]
+    updates: tuple[tuple[str, _Spec, Number], ...]
 
 
 def _spec(name: str, args: Sequence[str], positions: dict[str, int]) -> _Spec:
@@ -87,7 +87,7 @@ def _spec(name: str, args: Sequence[str], positions: dict[str, int]) -> _Spec:
 def _side(side: Numeric, positions: dict[str, int]) -> _Side:
     if isinstance(side, FunctionTerm):
         return _spec(side.function, side.args, positions)
-    return float(side)
+    return side
 
 
 def _compile(action: Action) -> _Schema:
@@ -96,7 +96,7 @@ def _compile(action: Action) -> _Schema:
     for c in action.precondition:
         if isinstance(c, Literal):
             pre.append(_Condition("", _spec(c.atom.predicate, c.atom.args, positions),
-                                  c.positive, 0.0, 0.0))
+                                  c.positive, 0, 0))
         else:
             pre.append(_Condition(c.comparator, None, True, _side(c.left, positions),
                                   _side(c.right, positions)))
@@ -129,7 +129,7 @@ class _Simulator:
         self.schemas = {a.name.lower(): _compile(a) for a in domain.actions}
         self.atoms: set[_Key] = {(a.predicate.lower(), *(x.lower() for x in a.args))
                                  for a in problem.init}
-        self.values: dict[_Key, float] = {
+        self.values: dict[_Key, Number] = {
             (t.function.lower(), *(x.lower() for x in t.args)): v for t, v in problem.values}
         self._subtype: dict[tuple[str, str], bool] = {}
 
@@ -147,8 +147,8 @@ class _Simulator:
 
     # -- conditions
 
-    def value(self, side: _Side, args: tuple[str, ...]) -> float | None:
-        if isinstance(side, float):
+    def value(self, side: _Side, args: tuple[str, ...]) -> Number | None:
+        if not isinstance(side, tuple):
             return side
         return self.values.get(_ground(side, args))
 
@@ -161,24 +161,25 @@ class _Simulator:
     def text(self, c: _Condition, args: tuple[str, ...]) -> str:
         """The ground condition as PDDL, with the values a comparison saw."""
         if c.literal is not None:
-            atom = f"({' '.join(self._names(_ground(c.literal, args)))})"
-            return atom if c.positive else f"(not {atom})"
-        sides = [self._side_text(s, args) for s in (c.left, c.right)]
-        seen = [f"{text} is {self._value_text(s, args)}" for s, text in zip(
-            (c.left, c.right), sides, strict=True) if not isinstance(s, float)]
-        return f"({c.comparator} {sides[0]} {sides[1]}) [{', '.join(seen)}]"
+            key = _ground(c.literal, args)
+            return Literal(Atom(key[0], self._names(key)), c.positive).text()
+        seen: dict[FunctionTerm, Number | None] = {}
+        sides: list[Numeric] = []
+        for side in (c.left, c.right):
+            if not isinstance(side, tuple):
+                sides.append(side)
+                continue
+            term = self._term(side, args)
+            seen[term] = self.value(side, args)
+            sides.append(term)
+        return Comparison(c.comparator, sides[0], sides[1]).seen_text(seen.__getitem__)
 
-    def _names(self, key: _Key) -> list[str]:
-        return [key[0], *(self.spelling.get(x, x) for x in key[1:])]
+    def _names(self, key: _Key) -> tuple[str, ...]:
+        return tuple(self.spelling.get(x, x) for x in key[1:])
 
-    def _side_text(self, side: _Side, args: tuple[str, ...]) -> str:
-        if isinstance(side, float):
-            return _number(side)
-        return f"({' '.join(self._names(_ground(side, args)))})"
-
-    def _value_text(self, side: _Side, args: tuple[str, ...]) -> str:
-        value = self.value(side, args)
-        return "undefined" if value is None else _number(value)
+    def _term(self, spec: _Spec, args: tuple[str, ...]) -> FunctionTerm:
+        key = _ground(spec, args)
+        return FunctionTerm(key[0], self._names(key))
 
     # -- steps
 
@@ -202,22 +203,22 @@ class _Simulator:
 
     def apply(self, schema: _Schema, args: tuple[str, ...]) -> str | None:
         """Apply the effects (precondition already checked); why not, or None."""
-        new: dict[_Key, float] = {}
+        new: dict[_Key, Number] = {}
         assigned: set[_Key] = set()
         for update, spec, amount in schema.updates:
             key = _ground(spec, args)
             if update == "assign":
                 if key in new and (key not in assigned or new[key] != amount):
-                    return f"conflicting effects on {self._side_text(spec, args)}"
+                    return f"conflicting effects on {self._term(spec, args).text()}"
                 assigned.add(key)
                 new[key] = amount
                 continue
             if key in assigned:
-                return f"conflicting effects on {self._side_text(spec, args)}"
+                return f"conflicting effects on {self._term(spec, args).text()}"
             old = new.get(key, self.values.get(key))
             if old is None:
-                return (f"({update} {self._side_text(spec, args)} {_number(amount)}) changes an "
-                        "undefined value")
+                effect = NumericEffect(update, self._term(spec, args), amount)
+                return f"{effect.text()} changes an undefined value"
             new[key] = old + amount if update == "increase" else old - amount
         self.atoms.difference_update(_ground(s, args) for s in schema.delete)
         self.atoms.update(_ground(s, args) for s in schema.add)
@@ -243,7 +244,7 @@ def _goal(sim: _Simulator, goal: Sequence[Literal | Comparison]) -> list[str]:
         if isinstance(g, Literal):
             args = tuple(a.lower() for a in g.atom.args)
             c = _Condition("", (g.atom.predicate.lower(), tuple(range(len(args)))), g.positive,
-                           0.0, 0.0)
+                           0, 0)
         else:
             args, sides = _goal_sides(g)
             c = _Condition(g.comparator, None, True, sides[0], sides[1])
@@ -262,7 +263,7 @@ def _goal_sides(g: Comparison) -> tuple[tuple[str, ...], tuple[_Side, _Side]]:
             args.extend(a.lower() for a in side.args)
             sides.append((side.function.lower(), tuple(range(start, len(args)))))
         else:
-            sides.append(float(side))
+            sides.append(side)
     return tuple(args), (sides[0], sides[1])
 
 

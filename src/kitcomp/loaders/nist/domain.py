@@ -34,6 +34,7 @@ from kitcomp.model import (
     Parameter,
     PredicateDef,
 )
+from kitcomp.model.numbers import Number, number_text
 from kitcomp.model.soap import UPDATES, condition_key, effect_key
 
 DEFAULT_NAME = "kitting-domain"
@@ -140,8 +141,8 @@ class _Action:
             self.ind.kitting_class(cls, s, f"parameter of {self.what}")
             position = self.ind.number(s, n.PARAMETER_POSITION, "ActionParameterSet")
             if position != int(position) or position < 1 or int(position) in placed:
-                raise ModelError(f"ActionParameterPosition {position:g} is not a new whole "
-                                 "number ≥ 1", self.ind.where(s))
+                raise ModelError(f"ActionParameterPosition {number_text(position)} is not a new "
+                                 "whole number ≥ 1", self.ind.where(s))
             placed[int(position)] = cls
         types = [placed[k] for k in sorted(placed)]
         repeated = sorted({t for t in types if types.count(t) > 1})
@@ -216,7 +217,7 @@ class _Action:
         if first is None:
             raise ModelError("comparison has no function F1", self.ind.where(member))
         if self.ind.is_a(member, n.TO_DECIMAL):
-            right: FunctionTerm | float = self.ind.number(member, n.DECIMAL, "comparison")
+            right: FunctionTerm | Number = self.ind.number(member, n.DECIMAL, "comparison")
         else:
             second = sides.get(n.SECOND_FUNCTION)
             if second is None:

@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import math
-
 from kitcomp.errors import ModelError
 from kitcomp.loaders.graph import Lit, is_blank, local_name
 from kitcomp.loaders.nist import vocab as n
+from kitcomp.loaders.occurrences import checked_number
 from kitcomp.loaders.schema import Schema
+from kitcomp.model.numbers import Number
 
 
 class Individuals:
@@ -51,8 +51,8 @@ class Individuals:
 
     def texts(self, iri: str, prop: str) -> list[str]:
         """The literal values of `prop` on `iri`, as text, in file order."""
-        return [" ".join(str(o.value).split()) for o in self.graph.objects(iri, prop)
-                if isinstance(o, Lit)]
+        return [" ".join((o.lexical or str(o.value)).split())
+                for o in self.graph.objects(iri, prop) if isinstance(o, Lit)]
 
     def text(self, iri: str, prop: str, what: str, required: bool = True) -> str:
         """The one literal of `prop` on `iri` ('' when optional and absent)."""
@@ -62,19 +62,11 @@ class Individuals:
                              "needed", self.where(iri))
         return values[0] if values else ""
 
-    def number(self, iri: str, prop: str, what: str) -> float:
-        """The one numeric literal of `prop` on `iri`: a finite number (NaN, infinity and
-        values beyond a float's range are refused: they are no quantity PDDL can hold)."""
+    def number(self, iri: str, prop: str, what: str) -> Number:
+        """The one numeric literal of `prop` on `iri`, exactly as written: a finite number a
+        planner holds (NaN, infinity, 1e400 and digits beyond a double's are refused)."""
         text = self.text(iri, prop, what)
-        try:
-            value = float(text)
-        except ValueError:
-            raise ModelError(f"{what}: {local_name(prop)} {text!r} is not a number",
-                             self.where(iri)) from None
-        if not math.isfinite(value):
-            raise ModelError(f"{what}: {local_name(prop)} {text!r} is not a finite number",
-                             self.where(iri))
-        return value
+        return checked_number(text, f"{what}: {local_name(prop)}", self.where(iri))
 
     def description(self, iri: str, prop: str | None = None) -> str:
         """An individual's description (NIST's start with ';', a PDDL comment mark), or ''."""

@@ -22,7 +22,7 @@ def read_instances(graph: Graph) -> Instances:
                 classes.add((local_name(s), local_name(o)))
                 iris.add((local_name(s), s))
         elif not p.startswith(_SKIPPED):
-            value = str(o.value) if isinstance(o, Lit) else local_name(o)
+            value = (o.lexical or str(o.value)) if isinstance(o, Lit) else local_name(o)
             if isinstance(o, Lit) or not is_blank(o):
                 links.add((local_name(p), local_name(s), value))
     return Instances(graph.source, tuple(sorted(classes)), tuple(sorted(links)),
