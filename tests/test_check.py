@@ -147,7 +147,7 @@ def test_relations_json(runner: CliRunner) -> None:
 
 
 @pytest.mark.parametrize(("args", "words"), [
-    (["--action", "fly robot_1"], "unknown action 'fly'"),
+    (["--action", "fly robot_1"], "no action 'fly' in the domain"),
     (["--action", "put-kit-tray robot_1 kit_tray_1"], "takes 3 arguments"),
     (["--predicate", "part-location-kit part_z_9 kit_a2b2c1"], "part_z_9 not in the scene"),
     (["--predicate", "part-location-kit robot_1 kit_a2b2c1"], "robot_1 is a Robot"),

@@ -12,6 +12,8 @@ from kitcomp.cli import main
 from kitcomp.errors import PlanningError
 from kitcomp.loaders import load_cell_and_knowledge
 from kitcomp.model import Compiled, PlanStep
+from kitcomp.model.semantics import GroundStep, Semantics
+from kitcomp.model.state import State
 from kitcomp.planning.justify import GOAL, Link, idle_steps, links
 from kitcomp.planning.plans import read_cell_plan
 
@@ -49,6 +51,26 @@ def test_a_step_that_gives_nothing_is_found(
     found = links(model, (*steps, extra))
     assert idle_steps(found, len(steps) + 1) == (len(steps) + 1,)
     assert last.action == "put-kit"
+
+
+def test_a_step_is_credited_only_for_what_it_makes_hold(
+        cell: tuple[Compiled, tuple[PlanStep, ...]]) -> None:
+    """put-part (step 9) was credited with (< (quantity-kit ...) (capacity-kit ...)) "for 12",
+    which held before step 9: the kit had room for part_b_2 from the start."""
+    model, steps = cell
+    found = links(model, steps)
+    assert not [link for link in found if link.condition.startswith("(<")]
+    semantics = Semantics.of(model)
+    states = [State.initial(model.problem)]
+    conditions = {c.text(): c for c in model.problem.goal}
+    for step in steps:
+        g = semantics.ground(step)
+        assert isinstance(g, GroundStep)
+        conditions.update((c.text(), c) for c in g.precondition)
+        states.append(semantics.successor(states[-1], g))
+    for link in found:  # false before the step that gives it, true after it
+        c = conditions[link.condition]
+        assert not states[link.giver - 1].satisfies(c) and states[link.giver].satisfies(c), link
 
 
 def test_an_unknown_action_is_refused(cell: tuple[Compiled, tuple[PlanStep, ...]]) -> None:

@@ -72,7 +72,7 @@ def test_a_number_a_double_cannot_hold_as_written_is_named(written: str, why: st
 
 def test_state_values_go_to_json_and_back_exactly() -> None:
     term = FunctionTerm("quantity-kit", ("kit_1", "tray_a"))
-    state = State({}, {term: exact("0.30000000000000004") + exact("0.1")})  # type: ignore[arg-type]
+    state = State((), {term: exact("0.30000000000000004") + exact("0.1")})
     doc = state.to_json()
     assert doc["values"] == [["quantity-kit", "kit_1", "tray_a", "0.40000000000000004"]]
     assert State.from_json(doc).values == state.values

@@ -29,6 +29,7 @@ from kitcomp.model.commands import Command, ToolPose
 from kitcomp.model.knowledge import Knowledge
 from kitcomp.model.plan import PlanStep
 from kitcomp.model.scene import Scene, SceneObject
+from kitcomp.model.semantics import ground_step
 from kitcomp.model.vocabulary import CONTAINERS, END_EFFECTOR, ROBOT, VACUUM_EFFECTOR
 
 Vec = tuple[float, float, float]
@@ -163,13 +164,8 @@ class Cell:
         `failure` "drop" lands the held object beside its destination instead of in it.
         """
         domain = self.knowledge.domain
-        action = domain.find_action(step.action)
-        if action is None:
-            raise ModelError(f"{step.text()}: the domain has no action {step.action!r}")
-        if len(step.args) != len(action.parameters):
-            raise ModelError(f"{step.text()}: {action.name} takes {len(action.parameters)} "
-                             "arguments")
-        binding = {p.name: a for p, a in zip(action.parameters, step.args, strict=True)}
+        ground = ground_step(domain, step)
+        action, binding = ground.action, ground.binding
         out = [Command("Message", number, text=step.text())]
         kind = action.primitive.kind
         if kind == "none":

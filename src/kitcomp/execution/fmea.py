@@ -8,6 +8,7 @@ from typing import Any
 from kitcomp.model.fmea import FailureMode
 from kitcomp.model.knowledge import Knowledge
 from kitcomp.model.plan import PlanStep
+from kitcomp.model.semantics import ground_step
 from kitcomp.model.soap import Atom
 from kitcomp.perception.checks import Check
 
@@ -40,8 +41,8 @@ def diagnose(knowledge: Knowledge, step: PlanStep, phase: str,
     When one revealed mode's literals include another's, only the more specific one is kept
     (a tray still held explains "not on the table" better than "dropped" does).
     """
-    action = knowledge.domain.action(step.action)
-    binding = {p.name: a for p, a in zip(action.parameters, step.args, strict=True)}
+    grounded = ground_step(knowledge.domain, step)
+    action, binding = grounded.action, grounded.binding
     failed = {(c.predicate, c.args, c.expected) for c in checks if not c.ok}
     matched: list[tuple[FailureMode, Revealed]] = []
     for mode in knowledge.failure_modes_of(action.name, phase):

@@ -20,12 +20,13 @@ from kitcomp.execution.fmea import diagnose
 from kitcomp.execution.records import SNAPSHOT, TWIN, PhaseRecord, Report, StepRecord
 from kitcomp.execution.store import Checkpoint, Store
 from kitcomp.execution.twin import twin_for
-from kitcomp.model import Comparison, Compiled, Domain
+from kitcomp.model import Comparison, Compiled
 from kitcomp.model.knowledge import Knowledge
 from kitcomp.model.numbers import Number, number_text
 from kitcomp.model.plan import PlanResult, PlanStep
 from kitcomp.model.scene import Scene
-from kitcomp.model.state import State, apply, comparison_holds, side_value
+from kitcomp.model.semantics import Inapplicable, Semantics
+from kitcomp.model.state import State
 from kitcomp.perception.checks import Check, action_literals, run_checks
 from kitcomp.perception.evaluate import Evaluator
 from kitcomp.perception.observe import observe
@@ -62,6 +63,7 @@ class Monitor:
         self.progress = progress
         self.scenes, self.store, self.max_steps = scenes, store, max_steps
         self.spatial = {d.name for d in knowledge.spatial.predicates}
+        self.semantics = Semantics.of(model)
         self.report = Report()
         self._recovered_here = -1
 
@@ -71,15 +73,19 @@ class Monitor:
 
     def _apply(self, state: State, step: PlanStep, failed: bool) -> State:
         """The state after `step`; after a failed one only its bookkeeping literals count."""
-        action = self.knowledge.domain.action(step.action)
-        binding = dict(zip((p.name for p in action.parameters), step.args, strict=True))
-        after = state.copy()
+        g = self.semantics.ground(step)
+        if isinstance(g, Inapplicable):  # the plan was checked against the cell: a bug
+            raise KitcompError(f"{step.text()}: {g.text()}")
         if failed:
-            apply(after, action, binding, keep=lambda a: a.predicate not in self.spatial,
-                  numeric=False)
-        else:
-            apply(after, action, binding)
-        return after
+            return self.semantics.successor(
+                state, g, keep=lambda a: a.predicate not in self.spatial, numeric=False)
+        return self.semantics.successor(state, g)
+
+    def _observed(self, state: State, scene: Scene) -> State:
+        """`state` with the spatial facts `scene` shows in place of those it held."""
+        atoms, _ = observe(self.model.problem, state.atoms, Evaluator(self.knowledge, scene))
+        now = state.atoms
+        return state.child(added=set(atoms) - now, deleted=now - set(atoms))
 
     def _replan(self, state: State) -> list[PlanStep] | None:
         problem = replace(self.model.problem, init=tuple(sorted(state.atoms)),
@@ -118,11 +124,12 @@ class Monitor:
                 if self._recovered_here == scene_index:
                     self.report.stop("failed", f"step {record.number} fails again")
                     record.decision, record.message = "stopped", "fails again after recovery"
-                    return self._stop([], state, scene_index)
+                    return self._stop(scene, state, scene_index)
                 self._recovered_here = scene_index
-                new = self._recover(record, step, pre, "pre", state, scene, steps, index)
+                state = self._observed(state, scene)
+                new = self._recover(record, step, pre, "pre", state, steps, index)
                 if new is None:
-                    return self._stop([], state, scene_index)
+                    return self._stop(scene, state, scene_index)
                 steps, index = new, 0
                 self._checkpoint(steps, index, state, scene_index, record)
                 continue
@@ -132,6 +139,7 @@ class Monitor:
                 record.decision, record.message = "stopped", "waiting for the next snapshot"
                 self.report.steps.pop()  # the step did not run; a resumed run starts with it
                 self._checkpoint(steps, index, state, scene_index, None)
+                self._goal(scene, state)
                 return self.report
             scene, scene_index = after, scene_index + 1
             post = self._check(scene, step, "post")
@@ -141,25 +149,26 @@ class Monitor:
                 index += 1
                 self._checkpoint(steps, index, state, scene_index, record)
                 continue
-            state = self._apply(state, step, failed=True)
-            new = self._recover(record, step, post, "post", state, scene, steps, index + 1)
+            state = self._observed(self._apply(state, step, failed=True), scene)
+            new = self._recover(record, step, post, "post", state, steps, index + 1)
             if new is None:
-                return self._stop([], state, scene_index)
+                return self._stop(scene, state, scene_index)
             steps, index = new, 0
             self._checkpoint(steps, index, state, scene_index, record)
         if index < len(steps):  # the step limit, not the plan's end: a resumed run goes on
             self.report.stop("failed", f"stopped after {self.max_steps} steps, the most one run "
                              "carries out (recoveries that do not converge?); --resume goes on")
             self._checkpoint(steps, index, state, scene_index, None)
+            self._goal(scene, state)
             return self.report
         return self._finish(scene, state)
 
     def _recover(self, record: StepRecord, step: PlanStep, checks: list[Check], phase: str,
-                 state: State, scene: Scene, steps: list[PlanStep],
-                 rest: int) -> list[PlanStep] | None:
+                 state: State, steps: list[PlanStep], rest: int) -> list[PlanStep] | None:
+        """What to carry out after a failed step (a remedy, or a new plan from `state`, which
+        holds what the snapshot shows); None when nothing can be."""
         found = diagnose(self.knowledge, step, phase, checks)
         record.failure_modes = [d.to_json() for d in found]
-        state.atoms, _ = observe(self.model.problem, state.atoms, Evaluator(self.knowledge, scene))
         remedy = next((d.remedy for d in found if d.remedy), ())
         if remedy:
             record.remedy = [PlanStep(a.predicate, a.args) for a in remedy]
@@ -173,29 +182,35 @@ class Monitor:
             record.decision, record.message = "re-planned", f"a new plan of {len(new)} steps"
         return new
 
-    def _stop(self, steps: list[PlanStep], state: State, scene_index: int) -> Report:
+    def _stop(self, scene: Scene, state: State, scene_index: int) -> Report:
         self.report.stop("failed", "the run stopped")
-        self._checkpoint(steps, 0, state, scene_index, None)
+        self._checkpoint([], 0, state, scene_index, None)
+        self._goal(scene, state)
         return self.report
 
-    def _finish(self, scene: Scene, state: State) -> Report:
-        self.progress("checking the goal", 0, len(self.model.problem.goal))
+    def _goal(self, scene: Scene, state: State) -> bool:
+        """Report each goal condition, as the last snapshot (spatial facts) and the world model
+        (the rest) have it; whether they all hold."""
         ev = Evaluator(self.knowledge, scene)
-        ok = True
+        self.report.goal = []
         for g in self.model.problem.goal:
             if isinstance(g, Comparison):
-                holds = comparison_holds(state, g)
-                left, right = side_value(state, g.left), side_value(state, g.right)
+                holds = state.satisfies(g)
+                left, right = state.side(g.left), state.side(g.right)
                 text = f"{g.text()}: {_value(left)} {g.comparator} {_value(right)}"
             else:
                 seen = ev.holds(g.atom.predicate, g.atom.args) if all(
                     a in ev.names for a in g.atom.args) else None
-                value = seen if seen is not None else (g.atom in state.atoms)
+                value = seen if seen is not None else state.holds(g.atom)
                 holds = value == g.positive
                 how = "in the last snapshot" if seen is not None else "in the world model"
                 text = f"{g.atom.text()} {how}"
-            ok &= holds
             self.report.goal.append({"condition": text, "holds": holds})
+        return all(item["holds"] for item in self.report.goal)
+
+    def _finish(self, scene: Scene, state: State) -> Report:
+        self.progress("checking the goal", 0, len(self.model.problem.goal))
+        ok = self._goal(scene, state)
         self.report.status = "goal-reached" if ok else "goal-not-reached"
         self.report.message = ("the goal holds" if ok else
                                "the plan was carried out; the goal does not hold")
@@ -269,31 +284,17 @@ def resume_run(model: Compiled, knowledge: Knowledge, planner: Planner, snapshot
 def _check_stored(model: Compiled, saved: Checkpoint, source: str) -> None:
     """The stored plan and state speak of the cell's actions, predicates and objects."""
     domain = model.domain
-    types = {o.name: o.type for o in model.problem.objects}
+    semantics = Semantics.of(model)
     for number, step in enumerate(saved.plan, start=1):
-        problem = step_problem(domain, types, step.action, step.args)
-        if problem:
+        g = semantics.ground(step)
+        if isinstance(g, Inapplicable):
             raise KitcompError(f"the world model is damaged: step {number} of its plan, "
-                               f"{step.text()}: {problem}; start again without --resume", source)
-    predicates = {p.name: len(p.params) for p in domain.predicates}
-    functions = {f.name: len(f.params) for f in domain.functions}
-    terms = [(a.predicate, a.args, predicates) for a in saved.state.atoms]
-    terms += [(t.function, t.args, functions) for t in saved.state.values]
-    for name, args, known in terms:
-        if known.get(name) != len(args) or not all(a in types for a in args):
+                               f"{step.text()}: {g.text()}; start again without --resume", source)
+    types = semantics.objects or {}
+    terms = [("predicate", a.predicate, a.args) for a in saved.state.atoms]
+    terms += [("function", t.function, t.args) for t in saved.state.values]
+    for kind, name, args in terms:
+        if domain.misuse(kind, name, len(args)) or not all(a in types for a in args):
             raise KitcompError(f"the world model is damaged: its state holds ({name} "
                                f"{' '.join(args)}), which is not a fact of this cell; start "
                                "again without --resume", source)
-
-
-def step_problem(domain: Domain, types: dict[str, str], action_name: str,
-                 args: Sequence[str]) -> str:
-    """What is wrong with the ground action `(action_name args...)` over objects of `types`
-    ('' when nothing is)."""
-    try:
-        action = domain.action(action_name)
-    except KeyError:
-        return f"no action {action_name!r} in the domain"
-    if len(args) != len(action.parameters):
-        return f"{action_name} takes {len(action.parameters)} arguments, not {len(args)}"
-    return domain.argument_problem(action, args, types)

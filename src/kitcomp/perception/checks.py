@@ -16,6 +16,7 @@ import numpy as np
 from kitcomp.errors import ModelError
 from kitcomp.model.knowledge import Knowledge
 from kitcomp.model.plan import PlanStep
+from kitcomp.model.semantics import ground_step
 from kitcomp.model.soap import Atom, Literal
 from kitcomp.perception.evaluate import Evaluator, Index
 from kitcomp.perception.explain import Explanation, explain
@@ -141,21 +142,10 @@ def action_literals(knowledge: Knowledge, step: PlanStep, phase: str) -> list[Li
     """The precondition (phase "pre") or effect ("post") literals of a ground action.
 
     Literals the ontology marks as not observable (bookkeeping) come back as `Unobservable`.
+    ModelError when the step is no step of the domain (kitcomp.model.semantics).
     """
-    action = knowledge.domain.find_action(step.action)
-    if action is None:
-        names = ", ".join(a.name for a in knowledge.domain.actions)
-        raise ModelError(f"unknown action {step.action!r}; the domain has {names}")
-    if len(step.args) != len(action.parameters):
-        params = " ".join(f"?{p.name}" for p in action.parameters)
-        raise ModelError(f"{action.name} takes {len(action.parameters)} arguments "
-                         f"({params}), not {len(step.args)}")
-    binding = {p.name: a for p, a in zip(action.parameters, step.args, strict=True)}
-    items = action.precondition if phase == "pre" else action.effect
-    hidden = set(action.unobservable)
-    return [(Unobservable if i in hidden else Literal)(
-                Atom(i.atom.predicate, tuple(binding[v] for v in i.atom.args)), i.positive)
-            for i in items if isinstance(i, Literal)]
+    return [Unobservable(lit.atom, lit.positive) if hidden else lit
+            for lit, hidden in ground_step(knowledge.domain, step).literals(phase)]
 
 
 def check_types(ev: Evaluator, literals: list[Literal]) -> None:

@@ -37,7 +37,6 @@ from dataclasses import dataclass
 
 from kitcomp.model import (
     Atom,
-    Comparison,
     Compiled,
     Condition,
     FunctionTerm,
@@ -49,7 +48,8 @@ from kitcomp.model import (
 )
 from kitcomp.model.kitting import natural_key
 from kitcomp.model.numbers import Number
-from kitcomp.model.state import State, applicable, apply, comparison_holds
+from kitcomp.model.semantics import Followed, Semantics, follow, ground_atom, ground_condition
+from kitcomp.model.state import State
 from kitcomp.progress import Progress, silent
 
 #: Plans a sub-problem: status, steps (ontology names), message.
@@ -199,58 +199,32 @@ class _Buckets:
 # sub-problems, shapes and reuse
 
 
-def _own(key: str, scopes: _Scopes, model: Compiled) -> dict[str, str]:
+def _own(key: str, scopes: _Scopes, model: Compiled) -> _Renaming:
     """Placeholder names for the key and the objects tied to it only."""
     own = sorted(scopes.own[key], key=lambda o: (o.type, natural_key(o.name)))
-    return {key: "#0", **{o.name: f"#{i}" for i, o in enumerate(own, start=1)}}
+    return _Renaming({key: "#0", **{o.name: f"#{i}" for i, o in enumerate(own, start=1)}})
 
 
-def _rename_args(args: tuple[str, ...], names: dict[str, str]) -> tuple[str, ...]:
-    return tuple(names.get(a, a) for a in args)
+class _Renaming(dict[str, str]):
+    """Names to rename, every other name kept (a binding for kitcomp.model.semantics)."""
+
+    def __missing__(self, name: str) -> str:
+        return name
 
 
-def _rename_condition(c: Condition, names: dict[str, str]) -> Condition:
-    if isinstance(c, Literal):
-        return Literal(Atom(c.atom.predicate, _rename_args(c.atom.args, names)), c.positive)
-    sides = [FunctionTerm(s.function, _rename_args(s.args, names))
-             if isinstance(s, FunctionTerm) else s for s in (c.left, c.right)]
-    return Comparison(c.comparator, sides[0], sides[1])
+def _rename_args(args: tuple[str, ...], names: _Renaming) -> tuple[str, ...]:
+    return tuple(names[a] for a in args)
 
 
-def _shape(view: State, own: dict[str, str], goal: Sequence[Condition],
+def _shape(view: State, own: _Renaming, goal: Sequence[Condition],
            scopes: _Scopes) -> tuple[object, ...]:
-    atoms = frozenset(Atom(a.predicate, _rename_args(a.args, own)) for a in view.atoms)
+    atoms = frozenset(ground_atom(a, own) for a in view.atoms)
     values = frozenset((FunctionTerm(t.function, _rename_args(t.args, own)), v)
                        for t, v in view.values.items() if scopes.of(t.args) is not _ALL)
-    return atoms, values, tuple(_rename_condition(c, own) for c in goal)
+    return atoms, values, tuple(ground_condition(c, own) for c in goal)
 
 
-def _goal_holds(state: State, goal: Sequence[Condition]) -> bool:
-    for c in goal:
-        if isinstance(c, Literal):
-            if (c.atom in state.atoms) != c.positive:
-                return False
-        elif not comparison_holds(state, c):
-            return False
-    return True
-
-
-def _follow(model: Compiled, state: State, steps: Sequence[PlanStep],
-            goal: Sequence[Condition]) -> bool:
-    """Apply `steps` to `state` while each is applicable; whether all were and they reach
-    `goal` (`state` is changed either way)."""
-    for step in steps:
-        action = model.domain.find_action(step.action)
-        if action is None or len(action.parameters) != len(step.args):
-            return False
-        binding = {p.name: a for p, a in zip(action.parameters, step.args, strict=True)}
-        if not applicable(state, action, binding):
-            return False
-        apply(state, action, binding)
-    return _goal_holds(state, goal)
-
-
-def _renamed(steps: Sequence[PlanStep], names: dict[str, str]) -> tuple[PlanStep, ...] | None:
+def _renamed(steps: Sequence[PlanStep], names: _Renaming) -> tuple[PlanStep, ...] | None:
     """`steps` with every placeholder replaced by its object; None if one has none."""
     out = []
     for s in steps:
@@ -287,6 +261,7 @@ def plan_per_kit(model: Compiled, split: Split, solve: Solver,
     """Plan the groups of `split` one after the other (see the module's docstring)."""
     scopes = _Scopes(model, split)
     buckets = _Buckets(model.problem, scopes)
+    semantics = Semantics.of(model)
     cache: dict[tuple[object, ...], tuple[PlanStep, ...]] = {}
     steps: list[PlanStep] = []
     planned = reused = 0
@@ -296,8 +271,10 @@ def plan_per_kit(model: Compiled, split: Split, solve: Solver,
         view = buckets.view(key)
         own = _own(key, scopes, model)
         shape = _shape(view, own, goal, scopes)
-        sub_steps = _reuse(model, view, cache.get(shape), own, goal)
-        if sub_steps is not None:
+        cached = cache.get(shape)
+        trial = _trial(model, view, None if cached is None else _renamed(
+            cached, _Renaming({p: n for n, p in own.items()})), goal, semantics)
+        if trial is not None:
             reused += 1
         else:
             status, found, message = solve(sub_model(model, view, goal,
@@ -306,30 +283,27 @@ def plan_per_kit(model: Compiled, split: Split, solve: Solver,
             if status != "solved":
                 return PerKit(status, (), f"the sub-problem of {key} ({i} of {total}) "
                               f"{_FAILED[status]}: {message}", planned, reused, key)
-            if not _follow(model, view, found, goal):
+            trial = _trial(model, view, tuple(found), goal, semantics)
+            if trial is None:
                 return PerKit("error", (), f"the plan of {key}'s sub-problem ({i} of {total}) "
                               "does not reach its sub-goal", planned, reused, key)
-            sub_steps = tuple(found)
             cache[shape] = tuple(PlanStep(s.action, _rename_args(s.args, own))
-                                 for s in sub_steps)
-        buckets.put_back(key, view)
+                                 for s in trial[0])
+        sub_steps, followed = trial
+        buckets.put_back(key, followed.state)
         steps.extend(sub_steps)
     progress(f"planned {total} sub-problems, one per {split.key_type}", total, total)
     return PerKit("solved", tuple(steps), f"{total} {split.key_type} sub-problems, {planned} "
                   f"planned, {reused} reused by renaming", planned, reused)
 
 
-def _reuse(model: Compiled, view: State, cached: tuple[PlanStep, ...] | None,
-           own: dict[str, str], goal: Sequence[Condition]) -> tuple[PlanStep, ...] | None:
-    """The cached sub-plan renamed for this group, if simulating it on `view` reaches the
-    sub-goal (then `view` is advanced); else None and `view` is unchanged."""
-    if cached is None:
-        return None
-    steps = _renamed(cached, {placeholder: name for name, placeholder in own.items()})
+def _trial(model: Compiled, view: State, steps: tuple[PlanStep, ...] | None,
+           goal: Sequence[Condition], semantics: Semantics
+           ) -> tuple[tuple[PlanStep, ...], Followed] | None:
+    """`steps` followed from `view`, when every one applies and they reach the sub-goal (a
+    sub-plan reused by renaming is simulated so before it is used); else None. `view` is a
+    state, so a trial that fails leaves nothing to undo."""
     if steps is None:
         return None
-    trial = view.copy()
-    if not _follow(model, trial, steps, goal):
-        return None
-    view.atoms, view.values = trial.atoms, trial.values
-    return steps
+    followed = follow(model, steps, view, goal, semantics)
+    return (steps, followed) if followed.reached else None

@@ -1,38 +1,29 @@
 """Why each step of a plan is there: its causal links.
 
 Following a valid plan from the init, every condition a step needs (its precondition) and every
-goal condition was last made so by one earlier step, or holds from the init. That step *gives*
-the condition *for* the later step (or the goal): a causal link. A step that gives nothing any
-later step or the goal needs does no work in this plan, which is worth knowing before a robot
-spends time on it.
+goal condition was last made to hold by one earlier step, or holds from the init. That step
+*gives* the condition *for* the later step (or the goal): a causal link. A step is credited only
+for what it makes hold: a condition that held before it (a kit with room for a part before the
+part went in, an atom added again) is not its doing. A step that gives nothing any later step
+or the goal needs does no work in this plan, which is worth knowing before a robot spends time on
+it.
 
-A literal's giver is the last step that added or deleted its atom; a comparison's, the last step
-that changed one of its function terms (one link per such step).
+A literal's giver is the last step that changed its atom; a comparison's, the last step after
+which it held and before which it did not. Only the conditions some step or the goal needs are
+followed, each through the steps that change its terms, so a plan of 30,000 steps stays linear.
 """
 
 from __future__ import annotations
 
 from collections import defaultdict
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 from kitcomp.errors import PlanningError
-from kitcomp.model import (
-    Action,
-    Compiled,
-    Condition,
-    Literal,
-    NumericEffect,
-    PlanStep,
-)
-from kitcomp.model.state import (
-    Binding,
-    State,
-    apply,
-    ground_atom,
-    ground_condition,
-    ground_term,
-)
+from kitcomp.model import Atom, Comparison, Compiled, Condition, FunctionTerm, Literal, PlanStep
+from kitcomp.model.semantics import GroundStep, Inapplicable, Semantics
+from kitcomp.model.soap import NumericEffect
+from kitcomp.model.state import State
 
 #: The consumer of a goal condition.
 GOAL = 0
@@ -47,48 +38,60 @@ class Link:
     taker: int
 
 
-def _givers(c: Condition, atoms: dict[object, int], terms: dict[object, int]) -> set[int]:
-    """The steps that last made the ground condition `c` what it is (0: the init)."""
-    if isinstance(c, Literal):
-        return {atoms.get(c.atom, 0)}
-    return {terms.get(t, 0) for t in c.terms()} or {0}
+class _Givers:
+    """Which step last made each needed condition hold (0: it holds from the init)."""
 
+    def __init__(self, state: State, needed: Iterable[Condition]) -> None:
+        self.atoms: dict[Atom, int] = {}
+        self.since: dict[Comparison, int | None] = {}  # None: does not hold now
+        self.watch: dict[FunctionTerm, list[Comparison]] = defaultdict(list)
+        for c in needed:
+            if isinstance(c, Comparison) and c not in self.since:
+                self.since[c] = 0 if state.satisfies(c) else None
+                for term in c.terms():
+                    self.watch[term].append(c)
 
-def _follow(state: State, action: Action, binding: Binding, number: int,
-            atoms: dict[object, int], terms: dict[object, int]) -> None:
-    """Apply the step to `state`, marking step `number` as the giver of each atom and term it
-    changes (only its own effects are looked at: a plan of 30,000 steps stays linear)."""
-    touched = [ground_atom(e.atom, binding) for e in action.effect if isinstance(e, Literal)]
-    was = {a: a in state.atoms for a in touched}
-    counted = [ground_term(e.term, binding) for e in action.effect
-               if isinstance(e, NumericEffect)]
-    old = {t: state.values.get(t) for t in counted}
-    apply(state, action, binding)
-    atoms.update((a, number) for a in touched if (a in state.atoms) != was[a])
-    terms.update((t, number) for t in counted if state.values.get(t) != old[t])
+    def of(self, c: Condition) -> int:
+        """The step that last made `c` hold, 0 when it held from the init."""
+        if isinstance(c, Literal):
+            return self.atoms.get(c.atom, 0)
+        return self.since.get(c) or 0
+
+    def follow(self, number: int, state: State, g: GroundStep, semantics: Semantics) -> State:
+        """The state after step `number`, noting what it made hold (or stop holding)."""
+        effect = g.effect
+        touched = {e.atom: state.holds(e.atom) for e in effect if isinstance(e, Literal)}
+        watched = {c: state.satisfies(c) for e in effect if isinstance(e, NumericEffect)
+                   for c in self.watch.get(e.term, ())}
+        after = semantics.successor(state, g)
+        self.atoms.update((a, number) for a, was in touched.items() if after.holds(a) != was)
+        for c, was in watched.items():
+            now = after.satisfies(c)
+            if now != was:
+                self.since[c] = number if now else None
+        return after
 
 
 def links(model: Compiled, steps: Sequence[PlanStep]) -> tuple[Link, ...]:
     """The causal links of `steps` (a plan valid for `model`), sorted; links from the init are
-    left out. PlanningError when a step names an unknown action or has the wrong arity."""
-    atoms: dict[object, int] = {}
-    terms: dict[object, int] = {}
-    state = State.initial(model.problem)
-    found: set[Link] = set()
+    left out. PlanningError when a step is no step of the domain (an unknown action or object,
+    the wrong arity)."""
+    semantics = Semantics.of(model)
+    grounded: list[GroundStep] = []
     for number, step in enumerate(steps, start=1):
-        try:
-            action = model.domain.action(step.action)
-        except KeyError:
-            raise PlanningError(f"step {number}: no action {step.action!r} in the domain") from None
-        if len(step.args) != len(action.parameters):
-            raise PlanningError(f"step {number}: {step.action} takes {len(action.parameters)} "
-                                f"arguments, not {len(step.args)}")
-        binding = dict(zip((p.name for p in action.parameters), step.args, strict=True))
-        for c in (ground_condition(c, binding) for c in action.precondition):
-            found |= {Link(g, c.text(), number) for g in _givers(c, atoms, terms) if g}
-        _follow(state, action, binding, number, atoms, terms)
-    for c in model.problem.goal:
-        found |= {Link(g, c.text(), GOAL) for g in _givers(c, atoms, terms) if g}
+        g = semantics.ground(step)
+        if isinstance(g, Inapplicable):
+            raise PlanningError(f"step {number}: {g.text()}")
+        grounded.append(g)
+    state = State.initial(model.problem)
+    givers = _Givers(state, [*(c for g in grounded for c in g.precondition),
+                             *model.problem.goal])
+    found: set[Link] = set()
+    for number, g in enumerate(grounded, start=1):
+        found |= {Link(giver, c.text(), number) for c in g.precondition
+                  if (giver := givers.of(c))}
+        state = givers.follow(number, state, g, semantics)
+    found |= {Link(giver, c.text(), GOAL) for c in model.problem.goal if (giver := givers.of(c))}
     return tuple(sorted(found))
 
 

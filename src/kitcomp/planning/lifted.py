@@ -42,8 +42,9 @@ from kitcomp.model import (
 )
 from kitcomp.model.kitting import natural_key
 from kitcomp.model.numbers import Number
+from kitcomp.model.semantics import GroundStep, Semantics
 from kitcomp.model.soap import condition_key, effect_key
-from kitcomp.model.state import State, applicable, apply
+from kitcomp.model.state import State
 from kitcomp.model.vocabulary import PART
 
 SIZE_FUNCTION = "group-size"
@@ -233,22 +234,25 @@ class BindError(Exception):
     """A lifted step has no concrete part that makes it applicable."""
 
 
-def bind(ab: Abstraction, steps: Sequence[PlanStep], state: State) -> list[PlanStep]:
-    """Concrete steps for lifted steps (tokens for parts); `state` is advanced along the way."""
+def bind(ab: Abstraction, steps: Sequence[PlanStep], state: State | None = None
+         ) -> list[PlanStep]:
+    """Concrete steps for lifted steps (tokens for parts), followed from `state` (the faithful
+    problem's init)."""
     domain = ab.model.domain
+    semantics = Semantics(domain)
+    state = state if state is not None else State.initial(ab.model.problem)
     bound: list[PlanStep] = []
     # where the last member bound by each action (and token) was: parts move through a group in
     # order, so the next applicable one is usually right after it
     last: dict[tuple[str, str], int] = {}
     for i, step in enumerate(steps, start=1):
         action = domain.action(step.action)
-        variables = [p.name for p in action.parameters]
         position = ab.part_param.get(step.action)
         for k, concrete in _candidates(ab, step, position, last):
-            binding = dict(zip(variables, concrete, strict=True))
-            if applicable(state, action, binding):
-                apply(state, action, binding)
-                bound.append(PlanStep(step.action, concrete))
+            g = GroundStep(PlanStep(step.action, concrete), action)
+            if semantics.applies(state, g):
+                state = semantics.successor(state, g)
+                bound.append(g.step)
                 if position is not None:
                     last[(step.action, step.args[position])] = k
                 break
