@@ -2,10 +2,17 @@
 
 It reads the PDDL (kitcomp.pddl.read, the `pddl` package's parser), grounds each step's action
 with the step's objects, checks the step's precondition in the state the plan has reached, applies
-the effects, and checks the goal after the last step. It is written apart from the planner, the
-lifted binder and the execution monitor and shares none of their code, so that a plan they agree
-on is checked by something else: the test suite shows it agreeing with unified-planning's
-SequentialPlanValidator on every plan the tests make, and on broken ones.
+the effects, and checks the goal after the last step.
+
+It is a second implementation of the step semantics on purpose. Everything else (the monitor, the
+lifted binder, the per-kit planning, the explanations, the cell model) decides whether a step
+applies through the one semantics, kitcomp.model.semantics; this validator shares none of that
+code (only the model's values, and their text for messages), works on the PDDL text as a planner
+reads it (lower-case names, its own tuples of strings for facts), so that a plan they agree on is
+checked by something else. tests/test_semantics.py runs both on every example cell, on random
+plans and on those plans broken at random, and sees them agree on the verdict, the failing step
+and the reason; tests/test_validate.py shows this validator agreeing with unified-planning's
+SequentialPlanValidator.
 
 Semantics, as PDDL 2.1 and unified-planning have them:
 
