@@ -119,7 +119,8 @@ def test_a_planner_time_out_before_the_run_exits_4(runner: CliRunner, tmp_path: 
 
 
 def test_a_run_that_reaches_the_step_limit_stops_and_resumes(tmp_path: Path) -> None:
-    """The step limit is a stop (resumable), not the end of the plan: the goal is not judged."""
+    """The step limit is a stop (resumable), not the end of the plan: the run is "failed", not
+    "goal-not-reached"; its report still lists the goal's conditions (they do not hold yet)."""
     from kitcomp.execution.monitor import Snapshots, resume_run, start_run
     from kitcomp.execution.store import Store
     from kitcomp.loaders import load_cell_and_knowledge
@@ -139,6 +140,12 @@ def test_a_run_that_reaches_the_step_limit_stops_and_resumes(tmp_path: Path) -> 
     report = start_run(model, knowledge, no_planner, snapshots, store, steps, max_steps=2)
     assert (report.status, len(report.steps)) == ("failed", 2)
     assert "stopped after 2 steps" in report.message
+    goal = report.to_json()["goal"]  # it was [] for a run that stopped
+    assert len(goal) == len(model.problem.goal)
+    kit = next(g for g in goal if "kit-location-lbwk kit_a2b2c1" in g["condition"])
+    assert kit["holds"] is False
+    assert any(g["condition"].startswith("(= (quantity-kit") and g["holds"] is False
+               for g in goal)
     again = resume_run(model, knowledge, no_planner, snapshots,
                        Store.open(tmp_path / "world.sqlite"), None, max_steps=2)
     assert [r.step for r in again.steps] == list(steps[:4])
