@@ -11,11 +11,11 @@ from click.testing import CliRunner
 from kitcomp.cli import main
 from kitcomp.errors import PlanningError
 from kitcomp.loaders import load_cell_and_knowledge
+from kitcomp.loaders.plan import read_cell_plan
 from kitcomp.model import Compiled, PlanStep
 from kitcomp.model.semantics import GroundStep, Semantics
 from kitcomp.model.state import State
 from kitcomp.planning.justify import GOAL, Link, idle_steps, links
-from kitcomp.planning.plans import read_cell_plan
 
 from .conftest import EXAMPLE, needs_java
 from .test_json_contract import validate

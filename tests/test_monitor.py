@@ -124,8 +124,8 @@ def test_a_run_that_reaches_the_step_limit_stops_and_resumes(tmp_path: Path) -> 
     from kitcomp.execution.monitor import Snapshots, resume_run, start_run
     from kitcomp.execution.store import Store
     from kitcomp.loaders import load_cell_and_knowledge
+    from kitcomp.loaders.plan import read_cell_plan
     from kitcomp.loaders.scene import read_scene
-    from kitcomp.planning.plans import read_cell_plan
 
     model, knowledge = load_cell_and_knowledge(EXAMPLE, [], None, None)
     files = sorted(RUN.glob("0*.json"))

@@ -136,7 +136,7 @@ def test_kitcomps_validator_agrees_with_unified_plannings_exact_one(
     steps = _three_a_parts()
     names = Names(model)
     up = engine.validation_message(engine.build_problem(model, names), [
-        (names.actions.pddl(s.action), tuple(names.objects.pddl(a) for a in s.args))
+        PlanStep(names.actions.pddl(s.action), tuple(names.objects.pddl(a) for a in s.args))
         for s in steps])
     ours = validate(model, steps)
     assert (up is None) == valid and (ours is None) == valid, (ours, up)

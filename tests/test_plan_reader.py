@@ -8,8 +8,8 @@ import pytest
 
 import kitcomp
 from kitcomp.errors import LoadError
+from kitcomp.loaders.plan import read_cell_plan
 from kitcomp.model import Compiled, PlanStep
-from kitcomp.planning.plans import read_cell_plan
 
 from .conftest import EXAMPLE
 

@@ -134,8 +134,7 @@ def _read_back(model: Compiled) -> Compiled:
 
 def _validator(model: Compiled, steps: list[PlanStep], pddl: bool) -> tuple[int | None, str]:
     """The validator's verdict: the failing step (0: the goal; None: valid) and its words."""
-    raw = [(s.action, s.args) for s in steps]
-    why = check(model if pddl else _read_back(model), raw)
+    why = check(model if pddl else _read_back(model), steps)
     if why is None:
         return None, ""
     found = _STEP.match(why)

@@ -10,12 +10,11 @@ from kitcomp.execution.cell import Cell
 from kitcomp.execution.fmea import diagnose
 from kitcomp.execution.twin import scene_json
 from kitcomp.loaders import load_knowledge
-from kitcomp.loaders.plan import parse_step
+from kitcomp.loaders.plan import parse_step, read_plan, scene_objects
 from kitcomp.loaders.scene import parse_scene, read_scene
 from kitcomp.model.knowledge import Knowledge
 from kitcomp.perception.checks import action_literals, run_checks
 from kitcomp.perception.evaluate import Evaluator
-from kitcomp.planning.plans import read_plan, scene_objects
 
 from .conftest import EXAMPLE, needs_java
 

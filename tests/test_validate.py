@@ -42,9 +42,9 @@ class _Both:
         self.pddl = read_pddl(domain_text(model, self.names), problem_text(model, self.names))
         self.up = engine.build_problem(model, self.names)
 
-    def raw(self, steps: list[PlanStep]) -> list[tuple[str, tuple[str, ...]]]:
-        return [(self.names.actions.pddl(s.action),
-                 tuple(self.names.objects.pddl(a) for a in s.args)) for s in steps]
+    def raw(self, steps: list[PlanStep]) -> list[PlanStep]:
+        return [PlanStep(self.names.actions.pddl(s.action),
+                         tuple(self.names.objects.pddl(a) for a in s.args)) for s in steps]
 
     def ours(self, steps: list[PlanStep]) -> str | None:
         return check(self.pddl, self.raw(steps))
@@ -253,10 +253,10 @@ def test_reads_nist_numeric_domain() -> None:
     domain = NIST / "domain-fluents.pddl"
     problem = NIST / "problem-fluents-a2b2c1.pddl"
     d, p = domain.read_text(), problem.read_text()
-    attach = ("attach-endeffector", ("robot_1", "tray_gripper", "tray_gripper_holder",
-                                     "changing_station_1"))
-    take = ("take-kittray", ("robot_1", "kit_tray_1", "empty_kit_tray_supply", "tray_gripper",
-                             "work_table_1"))
+    attach = PlanStep("attach-endeffector", ("robot_1", "tray_gripper", "tray_gripper_holder",
+                                             "changing_station_1"))
+    take = PlanStep("take-kittray", ("robot_1", "kit_tray_1", "empty_kit_tray_supply",
+                                     "tray_gripper", "work_table_1"))
     why = check_pddl(d, p, [attach, take])
     assert why is not None and why.startswith("goal not reached after step 2: ")
     assert check_pddl(d, p, [take, attach]) == (
@@ -270,11 +270,11 @@ def test_unknown_names_and_bad_text() -> None:
     model = kitcomp.load(EXAMPLE)
     names = Names(model)
     d, p = domain_text(model, names), problem_text(model, names)
-    assert check_pddl(d, p, [("fly", ("robot_1",))]) == \
+    assert check_pddl(d, p, [PlanStep("fly", ("robot_1",))]) == \
         "step 1 (fly robot_1): the domain has no action fly"
-    assert check_pddl(d, p, [("attach-eff", ("robot_1",))]) == \
+    assert check_pddl(d, p, [PlanStep("attach-eff", ("robot_1",))]) == \
         "step 1 (attach-eff robot_1): attach-eff takes 3 arguments, not 1"
-    assert check_pddl(d, p, [("attach-eff", ("robot_9", "tray_gripper", "x"))]) == \
+    assert check_pddl(d, p, [PlanStep("attach-eff", ("robot_9", "tray_gripper", "x"))]) == \
         ("step 1 (attach-eff robot_9 tray_gripper x): argument 1 (?robot): the problem has "
          "no object robot_9")
     with pytest.raises(LoadError, match=r"^problem.pddl: line \d+, column \d+: not PDDL"):

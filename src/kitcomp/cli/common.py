@@ -303,7 +303,7 @@ def load_plan(plan_file: Path | None, model: Compiled, planner: Planner) -> list
     """The steps of `plan_file`, or of a new plan when none is given (PlannerStopped when the
     planner gives none: the command exits with the planner's status)."""
     if plan_file is not None:
-        from kitcomp.planning.plans import read_cell_plan
+        from kitcomp.loaders.plan import read_cell_plan
 
         return list(read_cell_plan(plan_file, model))
     result = planner(model)

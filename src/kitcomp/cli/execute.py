@@ -260,7 +260,7 @@ def commands_command(plan_file: Path, scene: Path, out: Path | None, validate: b
     from kitcomp.execution.crcl import program_xml, validate_program
     from kitcomp.fileio import write_bytes
     from kitcomp.loaders import load_knowledge
-    from kitcomp.planning.plans import read_plan, scene_objects
+    from kitcomp.loaders.plan import read_plan, scene_objects
 
     if validate and schema is None:
         from kitcomp.resources import data_dir

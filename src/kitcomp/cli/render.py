@@ -58,7 +58,7 @@ def diagnosis_lines(diagnoses: list[Diagnosis], failed: bool) -> Iterator[str]:
             yield f"    causes: {'; '.join(m.causes)}"
         if m.effects:
             yield f"    effects: {'; '.join(m.effects)}"
-        steps = "; ".join(literal(s.predicate, s.args) for s in d.remedy)
+        steps = "; ".join(s.text() for s in d.remedy)
         yield f"    remedy: {steps}" if steps else "    remedy: none known; re-plan"
 
 

@@ -9,7 +9,6 @@ from kitcomp.model.fmea import FailureMode
 from kitcomp.model.knowledge import Knowledge
 from kitcomp.model.plan import PlanStep
 from kitcomp.model.semantics import ground_step
-from kitcomp.model.soap import Atom
 from kitcomp.perception.checks import Check
 
 Revealed = frozenset[tuple[str, tuple[str, ...], bool]]
@@ -20,7 +19,7 @@ class Diagnosis:
     """A failure mode that the failed checks reveal, with its remedy bound to the action."""
 
     mode: FailureMode
-    remedy: tuple[Atom, ...]
+    remedy: tuple[PlanStep, ...]
 
     def to_json(self) -> dict[str, Any]:
         """The JSON form used by `kitcomp check-predicates --json`."""
@@ -30,7 +29,7 @@ class Diagnosis:
             "description": m.description, "causes": list(m.causes), "effects": list(m.effects),
             "severity": m.severity, "occurrence": m.occurrence, "detection": m.detection,
             "rpn": m.rpn,
-            "remedy": [{"action": s.predicate, "args": list(s.args)} for s in self.remedy],
+            "remedy": [s.to_json() for s in self.remedy],
         }
 
 

@@ -100,7 +100,7 @@ class Monitor:
 
     def _checkpoint(self, plan: list[PlanStep], index: int, state: State, scene_index: int,
                     record: StepRecord | None) -> None:
-        self.store.save(record, {"plan": [[s.action, *s.args] for s in plan], "index": index,
+        self.store.save(record, {"plan": [s.to_json() for s in plan], "index": index,
                                  "scene": scene_index, "state": state.to_json(),
                                  "status": self.report.status, "message": self.report.message,
                                  "plans": self.report.plans})
@@ -171,7 +171,7 @@ class Monitor:
         record.failure_modes = [d.to_json() for d in found]
         remedy = next((d.remedy for d in found if d.remedy), ())
         if remedy:
-            record.remedy = [PlanStep(a.predicate, a.args) for a in remedy]
+            record.remedy = list(remedy)
             record.decision = "remedy"
             record.message = f"carry out the remedy of {found[0].mode.name}, then go on"
             return record.remedy + steps[rest:]

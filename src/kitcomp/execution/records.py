@@ -57,10 +57,10 @@ class StepRecord:
 
     @classmethod
     def from_json(cls, doc: dict[str, Any]) -> StepRecord:
-        return cls(doc["number"], PlanStep(doc["action"], tuple(doc["args"])),
+        return cls(doc["number"], PlanStep.from_json(doc),
                    PhaseRecord.from_json(doc["pre"]), PhaseRecord.from_json(doc["post"]),
                    doc["failure_modes"], doc["decision"], doc["message"],
-                   [PlanStep(s["action"], tuple(s["args"])) for s in doc["remedy"]])
+                   [PlanStep.from_json(s) for s in doc["remedy"]])
 
     def to_json(self) -> dict[str, Any]:
         return {"number": self.number, **self.step.to_json(),

@@ -7,10 +7,12 @@ from kitcomp.loaders import occurrences as occ
 from kitcomp.loaders import vocab as v
 from kitcomp.loaders.actions import Negatives, negative_assertions, parameter_table
 from kitcomp.loaders.graph import Lit, local_name
+from kitcomp.loaders.plan import parse_step
 from kitcomp.loaders.schema import Schema
-from kitcomp.model import Atom, Domain, Literal
+from kitcomp.model import Domain, Literal, PlanStep
 from kitcomp.model.fmea import FailureMode
 from kitcomp.model.numbers import number_text
+from kitcomp.model.semantics import Inapplicable, Semantics
 
 FMEA = "https://kitcomp.org/ontologies/fmea#"
 FAILURE_MODE = FMEA + "FailureMode"
@@ -59,19 +61,19 @@ def _revealing(schema: Schema, iri: str, action: str, phase: str,
     return tuple(found)
 
 
-def _remedy(text: str, domain: Domain, where: str) -> tuple[Atom, ...]:
+def _remedy(text: str, domain: Domain, where: str) -> tuple[PlanStep, ...]:
+    """The canned plan `(action ?param ...); ...`, each step over the failed action's
+    parameters (any names: the step is checked for its action and arity)."""
+    semantics = Semantics(domain)
     steps = []
     for part in (p.strip() for p in text.split(";")):
         if not part:
             continue
-        words = part.replace("(", " ").replace(")", " ").split()
-        names = {a.name for a in domain.actions}
-        if words[0] not in names:
-            raise ModelError(f"remedy step {part!r} names no action of the domain", where)
-        arity = len(domain.action(words[0]).parameters)
-        if len(words) - 1 != arity:
-            raise ModelError(f"remedy step {part!r}: {words[0]} takes {arity} arguments", where)
-        steps.append(Atom(words[0], tuple(words[1:])))
+        step = parse_step(part)
+        g = semantics.ground(step)
+        if isinstance(g, Inapplicable):
+            raise ModelError(f"remedy step {part!r}: {g.text()}", where)
+        steps.append(step)
     return tuple(steps)
 
 

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from kitcomp.model.soap import Atom, Literal
+from kitcomp.model.plan import PlanStep
+from kitcomp.model.soap import Literal
 
 PHASES = ("pre", "post")
 
@@ -28,7 +29,7 @@ class FailureMode:
     occurrence: int
     detection: int
     revealed_by: tuple[Literal, ...]
-    remedy: tuple[Atom, ...] = ()
+    remedy: tuple[PlanStep, ...] = ()
 
     def __post_init__(self) -> None:
         if self.phase not in PHASES:
@@ -43,7 +44,8 @@ class FailureMode:
         """The risk priority number: severity * occurrence * detection."""
         return self.severity * self.occurrence * self.detection
 
-    def bound_remedy(self, binding: dict[str, str]) -> tuple[Atom, ...]:
+    def bound_remedy(self, binding: dict[str, str]) -> tuple[PlanStep, ...]:
         """The remedy with the failed action's arguments in place of its parameters."""
-        return tuple(Atom(step.predicate, tuple(binding.get(a.lstrip("?"), a) for a in step.args))
+        return tuple(PlanStep(step.action, tuple(binding.get(a.lstrip("?"), a)
+                                                 for a in step.args))
                      for step in self.remedy)

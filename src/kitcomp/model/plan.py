@@ -24,6 +24,7 @@ Status = Literal["solved", "unsolvable", "timeout", "error"]
 RunStatus = Literal["solved", "unsolvable", "timeout", "error", "goal-reached",
                     "goal-not-reached", "failed", "waiting"]
 STATUSES: tuple[Status, ...] = ("solved", "unsolvable", "timeout", "error")
+_NOT_A_STEP = 'not a plan step: expected {"action": name, "args": [names]}'
 TIME_KEYS = ("compile", "plan", "validate")
 
 
@@ -44,8 +45,21 @@ class PlanStep:
         return f"({' '.join((self.action, *self.args))})"
 
     def to_json(self) -> dict[str, object]:
-        """`{"action": ..., "args": [...]}`."""
+        """`{"action": ..., "args": [...]}`: the one JSON form of a step (plan.json, the
+        monitor's report and its stored runs)."""
         return {"action": self.action, "args": list(self.args)}
+
+    @classmethod
+    def from_json(cls, doc: object) -> PlanStep:
+        """The step `to_json` wrote (other keys of `doc` are left alone); ValueError when
+        `doc` is none."""
+        if not isinstance(doc, dict):
+            raise ValueError(_NOT_A_STEP)
+        action, args = doc.get("action"), doc.get("args")
+        if not isinstance(action, str) or not action or not isinstance(args, list) or not all(
+                isinstance(a, str) and a for a in args):
+            raise ValueError(_NOT_A_STEP)
+        return cls(action, tuple(args))
 
 
 @dataclass(frozen=True)

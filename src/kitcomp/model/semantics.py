@@ -95,10 +95,10 @@ class Inapplicable:
         if reason in (Refusal.UNKNOWN_OBJECT, Refusal.WRONG_TYPE):
             assert self.parameter is not None
             arg, p = step.args[self.argument - 1], self.parameter
-            head = f"argument {self.argument} of {step.action}, {arg},"
             if reason is Refusal.UNKNOWN_OBJECT:
-                return f"{head} is not in {self.among}"
-            return f"{head} is of type {self.found}, not {p.type} (?{p.name})"
+                return f"{arg} is not in {self.among} (argument {self.argument} of {step.action})"
+            return (f"argument {self.argument} of {step.action}, {arg}, is of type {self.found}, "
+                    f"not {p.type} (?{p.name})")
         if reason is Refusal.PRECONDITION:
             seen = dict(self.values).get
             return "; ".join(f"precondition {_seen(c, seen)} is false" for c in self.conditions)

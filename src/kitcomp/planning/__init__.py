@@ -30,7 +30,6 @@ from kitcomp.model import Compiled, PlanResult, PlanStep, Status
 from kitcomp.model.state import State
 from kitcomp.pddl.emit import domain_text, problem_text
 from kitcomp.pddl.names import Names
-from kitcomp.pddl.plans import RawStep
 from kitcomp.planning import engine, enhsp, refusals
 from kitcomp.planning import validate as own_validator
 from kitcomp.planning.decompose import Split, plan_per_kit, split_goal
@@ -113,7 +112,7 @@ class _Run:
     def label(self) -> str:
         return self.config.label if self.config is not None else (self.text or "")
 
-    def solve(self, model: Compiled, names: Names) -> tuple[Status, tuple[RawStep, ...],
+    def solve(self, model: Compiled, names: Names) -> tuple[Status, tuple[PlanStep, ...],
                                                             str, float, str]:
         """Plan `model`: status, raw steps (PDDL names), message, seconds, configuration run."""
         if self.config is not None:
@@ -130,10 +129,10 @@ class _Run:
                 self.label())
 
 
-def _named(raw: Sequence[RawStep], names: Names) -> list[PlanStep]:
+def _named(raw: Sequence[PlanStep], names: Names) -> list[PlanStep]:
     """Steps under the ontology's names."""
-    return [PlanStep(names.actions.original(a), tuple(names.objects.original(x) for x in args))
-            for a, args in raw]
+    return [PlanStep(names.actions.original(s.action),
+                     tuple(names.objects.original(x) for x in s.args)) for s in raw]
 
 
 def _check(model: Compiled, names: Names, steps: Sequence[PlanStep], times: dict[str, float],
@@ -149,7 +148,7 @@ def _check(model: Compiled, names: Names, steps: Sequence[PlanStep], times: dict
         started = time.perf_counter()
         problem = engine.build_problem(model, names)
         built = time.perf_counter()
-        raw = [(names.actions.pddl(s.action), tuple(names.objects.pddl(a) for a in s.args))
+        raw = [PlanStep(names.actions.pddl(s.action), tuple(names.objects.pddl(a) for a in s.args))
                for s in steps]
         try:
             theirs = engine.validation_message(problem, raw)
@@ -418,12 +417,12 @@ def plan_pddl(
     if why is not None:
         return PlanResult("error", (), planner, label, times,
                           f"the planner's plan does not validate: {why}", validator=validator)
-    steps = tuple(PlanStep(a, args) for a, args in raw)
+    steps = tuple(raw)
     return PlanResult("solved", steps, planner, label, times, f"{len(steps)} steps, validated",
                       validator=validator)
 
 
-def _check_files(files: PddlFiles, raw: Sequence[RawStep], validator: Validator) -> str | None:
+def _check_files(files: PddlFiles, raw: Sequence[PlanStep], validator: Validator) -> str | None:
     """kitcomp's verdict on the plan, None when it is valid or kitcomp's validator is not used
     (when unified-planning's validator was asked for and refused the problem, kitcomp's reads
     the files now)."""

@@ -28,10 +28,10 @@ from kitcomp.model import (
     Literal,
     Numeric,
     NumericEffect,
+    PlanStep,
 )
 from kitcomp.model.numbers import Number
 from kitcomp.pddl.names import Names
-from kitcomp.pddl.plans import RawStep
 from kitcomp.planning.enhsp import Verdict
 
 
@@ -229,7 +229,7 @@ def undefined_numeric(problem: Any) -> list[str]:
 # ---------------------------------------------------------------------------------- plans, checks
 
 
-def up_plan(problem: Any, steps: Sequence[RawStep]) -> Any:
+def up_plan(problem: Any, steps: Sequence[PlanStep]) -> Any:
     """A unified-planning SequentialPlan of steps named as in the PDDL (case-insensitive)."""
     from unified_planning.plans import ActionInstance, SequentialPlan
 
@@ -237,8 +237,8 @@ def up_plan(problem: Any, steps: Sequence[RawStep]) -> Any:
     actions = {a.name.lower(): a for a in problem.actions}
     objects = {o.name.lower(): o for o in problem.all_objects}
     instances = []
-    for i, (name, args) in enumerate(steps, start=1):
-        text = f"({' '.join((name, *args))})"
+    for i, step in enumerate(steps, start=1):
+        name, args, text = step.action, step.args, step.text()
         try:
             action = actions[name.lower()]
             values = [env.expression_manager.ObjectExp(objects[a.lower()]) for a in args]
@@ -250,7 +250,7 @@ def up_plan(problem: Any, steps: Sequence[RawStep]) -> Any:
     return SequentialPlan(instances, environment=env)
 
 
-def validation_message(problem: Any, steps: Sequence[RawStep]) -> str | None:
+def validation_message(problem: Any, steps: Sequence[PlanStep]) -> str | None:
     """None when the plan is valid for the unified-planning problem, else why not."""
     from unified_planning.engines.plan_validator import SequentialPlanValidator
 
@@ -307,7 +307,7 @@ def solve(problem: Any, planner: str, params: dict[str, str],
         return Verdict("timeout", None, f"no plan within {timeout:g} s" if timeout else
                        "timed out", seconds)
     if result.plan is not None and result.status in (S.SOLVED_SATISFICING, S.SOLVED_OPTIMALLY):
-        steps = tuple((ai.action.name, tuple(str(p) for p in ai.actual_parameters))
+        steps = tuple(PlanStep(ai.action.name, tuple(str(p) for p in ai.actual_parameters))
                       for ai in result.plan.actions)
         return Verdict("solved", steps, "", seconds)
     if result.status == S.UNSOLVABLE_PROVEN:

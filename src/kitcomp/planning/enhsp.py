@@ -31,8 +31,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from kitcomp.errors import PlanningError
-from kitcomp.model.plan import Status
-from kitcomp.pddl.plans import RawStep, parse_plan_text
+from kitcomp.model.plan import PlanStep, Status
+from kitcomp.pddl.plans import parse_plan_text
 
 # ENHSP's preconfigured planners (`-planner NAME`). An unknown name makes ENHSP warn and fall back
 # to gbfs/hadd, so kitcomp refuses it instead. (There is no `sat-hmax`.)
@@ -108,7 +108,7 @@ class Verdict:
     """One planner run: the status read from it, its plan (PDDL names) and a message."""
 
     status: Status
-    plan: tuple[RawStep, ...] | None
+    plan: tuple[PlanStep, ...] | None
     message: str
     seconds: float
     proof: str = ""     # for "unsolvable": "search" (exhausted) or "preprocessing" (relaxation)

@@ -53,7 +53,6 @@ from kitcomp.model import (
 )
 from kitcomp.model.numbers import Number
 from kitcomp.pddl.names import Names
-from kitcomp.pddl.plans import RawStep
 
 OBJECT = "object"
 
@@ -274,15 +273,15 @@ def _goal_sides(g: Comparison) -> tuple[tuple[str, ...], tuple[_Side, _Side]]:
     return tuple(args), (sides[0], sides[1])
 
 
-def check(model: Compiled, steps: Sequence[RawStep]) -> str | None:
+def check(model: Compiled, steps: Sequence[PlanStep]) -> str | None:
     """Validate steps (PDDL names) against a model read from PDDL (kitcomp.pddl.read): None when
     the plan is valid, else the first failing step and its failed conditions, or the goal
     conditions that do not hold after the last step."""
     sim = _Simulator(model)
-    for i, (name, args) in enumerate(steps, start=1):
-        why = sim.step(name.lower(), tuple(a.lower() for a in args))
+    for i, step in enumerate(steps, start=1):
+        why = sim.step(step.action.lower(), tuple(a.lower() for a in step.args))
         if why is not None:
-            return f"step {i} ({' '.join((name, *args))}): {why}"
+            return f"step {i} {step.text()}: {why}"
     failed = _goal(sim, model.problem.goal)
     if failed:
         after = f"after step {len(steps)}" if steps else "in the initial state"
@@ -290,7 +289,7 @@ def check(model: Compiled, steps: Sequence[RawStep]) -> str | None:
     return None
 
 
-def check_pddl(domain_text: str, problem_text: str, steps: Sequence[RawStep], *,
+def check_pddl(domain_text: str, problem_text: str, steps: Sequence[PlanStep], *,
                domain_where: str = "domain.pddl", problem_where: str = "problem.pddl"
                ) -> str | None:
     """Validate steps (PDDL names) against PDDL text: None when valid, else why not.
@@ -349,9 +348,9 @@ def validate(model: Compiled, steps: Sequence[PlanStep],
     is emitted and read back (or `read`, what `read_back(model)` gave), and the steps are renamed
     as the text names them. None when valid, else why not."""
     names, parsed = read if read is not None else read_back(model)
-    raw = [(names.actions.pddl(s.action), tuple(names.objects.pddl(a) for a in s.args))
-           for s in steps]
-    return check(parsed, raw)
+    return check(parsed, [PlanStep(names.actions.pddl(s.action),
+                                   tuple(names.objects.pddl(a) for a in s.args))
+                          for s in steps])
 
 
 __all__ = ["ReadBack", "check", "check_pddl", "read_back", "validate"]
