@@ -32,12 +32,9 @@ RUNS = 3
 
 
 def _steps() -> list[Any]:
-    from kitcomp.model.plan import PlanStep
     from kitcomp.pddl.plans import parse_plan_text
 
-    text = "\n".join(line.split(" ", 1)[1] for line in PLAN.read_text().splitlines()
-                     if line[:1].isdigit())
-    return [PlanStep(a, args) for a, args in parse_plan_text(text)]
+    return list(parse_plan_text(PLAN.read_text()))
 
 
 def _timed(work: Callable[[], Any], runs: int) -> tuple[float, Any]:

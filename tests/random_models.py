@@ -21,11 +21,13 @@ from kitcomp.model import (
     Literal,
     NumericEffect,
     Parameter,
+    PlanStep,
     PredicateDef,
     Problem,
 )
+from kitcomp.model.semantics import GroundStep, Semantics
 from kitcomp.model.soap import condition_key, effect_key
-from kitcomp.model.state import State, applicable, apply, comparison_holds
+from kitcomp.model.state import State
 
 THING = "Thing"
 PREDICATES = (PredicateDef("done", ()), PredicateDef("free", (THING,)),
@@ -152,20 +154,14 @@ def supply_model(starts: dict[str, float], goal: list[Comparison]) -> Compiled:
     return Compiled(domain, problem)
 
 
-def _steps(model: Compiled) -> Iterator[tuple[Action, dict[str, str]]]:
+def _steps(model: Compiled) -> Iterator[GroundStep]:
     for action in model.domain.actions:
         for args in itertools.product(OBJECTS, repeat=len(action.parameters)):
-            yield action, {p.name: o for p, o in zip(action.parameters, args, strict=True)}
+            yield GroundStep(PlanStep(action.name, args), action)
 
 
 def _reached(model: Compiled, state: State) -> bool:
-    for g in model.problem.goal:
-        if isinstance(g, Literal):
-            if (g.atom in state.atoms) != g.positive:
-                return False
-        elif not comparison_holds(state, g):
-            return False
-    return True
+    return not state.unmet(model.problem.goal)
 
 
 def solvable(model: Compiled, depth: int = 8, limit: int = 20_000) -> bool | None:
@@ -176,6 +172,7 @@ def solvable(model: Compiled, depth: int = 8, limit: int = 20_000) -> bool | Non
     queue = deque([(start, 0)])
     seen = {key}
     steps = list(_steps(model))
+    semantics = Semantics(model.domain)
     cut = False
     while queue:
         state, d = queue.popleft()
@@ -184,11 +181,10 @@ def solvable(model: Compiled, depth: int = 8, limit: int = 20_000) -> bool | Non
         if d == depth:
             cut = True
             continue
-        for action, binding in steps:
-            if not applicable(state, action, binding):
+        for g in steps:
+            if not semantics.applies(state, g):
                 continue
-            child = state.copy()
-            apply(child, action, binding)
+            child = semantics.successor(state, g)
             key = (frozenset(child.atoms), tuple(sorted(child.values.items())))
             if key not in seen:
                 if len(seen) >= limit:

@@ -146,7 +146,8 @@ TAMPERED: dict[str, tuple[Callable[[Path], None], str]] = {
     "plan null": (lambda p: _in_db(p, lambda db: _last_checkpoint(db, _set("plan", None))),
                   "plan must be a list"),
     "unknown step": (lambda p: _in_db(p, lambda db: _last_checkpoint(
-        db, lambda d: {**d, "plan": [["fly", "robot_1"]], "index": 0})), "no action 'fly'"),
+        db, lambda d: {**d, "plan": [{"action": "fly", "args": ["robot_1"]}], "index": 0})),
+        "no action 'fly'"),
     "record": (lambda p: _in_db(p, lambda db: db.execute(
         "UPDATE step SET doc = '[1, 2]' WHERE seq = 2")), "step record 2"),
     "pages": (_pages, "damaged"),

@@ -27,15 +27,12 @@ def test_the_program_kitcomp_writes_reads_back_command_for_command(
     from kitcomp.execution.commands import plan_commands
     from kitcomp.loaders import load_knowledge
     from kitcomp.loaders.scene import read_scene
-    from kitcomp.model.plan import PlanStep
     from kitcomp.pddl.plans import parse_plan_text
 
     out = tmp_path / "program.xml"
     result = runner.invoke(main, ["commands", str(PLAN), "--scene", str(SCENE), "-o", str(out)])
     assert result.exit_code == 0, result.output + result.stderr
-    steps = [PlanStep(a, args) for a, args in parse_plan_text(
-        "\n".join(line.split(" ", 1)[1] for line in PLAN.read_text().splitlines()
-                  if line.strip() and not line.startswith(";")))]
+    steps = parse_plan_text(PLAN.read_text())
     written = plan_commands(steps, read_scene(SCENE), load_knowledge())
     # every kind, pose (as written: to the micrometre), setting, text and step
     assert read_program(out) == tuple(_rounded(c) for c in written)

@@ -64,9 +64,7 @@ def cell(tmp_path_factory: pytest.TempPathFactory) -> tuple[list[PlanStep], list
     done = runner.invoke(main, ["commands", str(plan), "--scene", str(SCENE), "-o",
                                 str(out / "program.xml")])
     assert done.exit_code == 0, done.output + done.stderr
-    text = "\n".join(line.split(" ", 1)[1] for line in plan.read_text().splitlines()
-                     if line[:1].isdigit())
-    steps = [PlanStep(a, args) for a, args in parse_plan_text(text)]
+    steps = parse_plan_text(plan.read_text())
     return steps, program_steps(read_program(out / "program.xml"))
 
 

@@ -195,7 +195,7 @@ def test_planner_plan_that_does_not_validate_is_an_error(
 
     parse = enhsp.parse_plan_text
 
-    def drop_a_step(text: str) -> list[tuple[str, tuple[str, ...]]]:
+    def drop_a_step(text: str) -> list[PlanStep]:
         steps = parse(text)
         return steps[:6] + steps[7:]
 

@@ -61,8 +61,8 @@ def test_the_monitor_reports_steps_and_the_goal(tmp_path: Path) -> None:
     from kitcomp.execution.monitor import Snapshots, start_run
     from kitcomp.execution.store import Store
     from kitcomp.loaders import load_cell_and_knowledge
+    from kitcomp.loaders.plan import read_cell_plan
     from kitcomp.loaders.scene import read_scene
-    from kitcomp.planning.plans import read_cell_plan
 
     run = EXAMPLE / "runs" / "part-dropped"
     model, knowledge = load_cell_and_knowledge(EXAMPLE, [], None, None)

@@ -248,5 +248,5 @@ def _checkpoint(doc: dict[str, Any], steps: int) -> Checkpoint:
             finite = False
         if not finite:
             raise ValueError(f"the value of ({' '.join(term)}) is not a finite number")
-    return Checkpoint(tuple(PlanStep(s[0], tuple(s[1:])) for s in plan), index, scene,
+    return Checkpoint(tuple(PlanStep.from_json(s) for s in plan), index, scene,
                       State.from_json(doc["state"]), doc["status"], doc["plans"])

@@ -13,10 +13,16 @@ Two kinds, each a proof that no plan exists:
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
+from kitcomp.model import numbers
+from kitcomp.model.numbers import Number, exact
 from kitcomp.model.soap import Atom, Comparison, FunctionTerm, Literal
+
+#: A value or a bound of one: an exact number, or a float (infinite bounds among them).
+Value = float | Number
 
 #: How a chain of missing supports ends.
 ENDS = ("absent", "cycle", "together", "values", "unmoved", "deep")
@@ -24,15 +30,23 @@ ENDS = ("absent", "cycle", "together", "values", "unmoved", "deep")
 SHOWN = 4
 
 
-def number_text(value: float) -> str:
-    """`4`, `2.5`: a number as messages show it."""
-    return f"{value:g}" if isinstance(value, float) else str(value)
+def number_text(value: Value) -> str:
+    """`4`, `2.5`: a number as messages show it, exactly (kitcomp.model.numbers); an infinite
+    bound as `infinity`."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return "infinity" if value > 0 else "-infinity"
+    return numbers.number_text(exact(value))
 
 
-def _number(value: float) -> float | int | None:
+def magnitude(value: Value) -> Value:
+    """|value| (typed: `abs` of a union of number types is an object to mypy)."""
+    return -value if value < 0 else value
+
+
+def _number(value: Value) -> float | int | None:
     if value in (float("inf"), float("-inf")):
         return None
-    return int(value) if float(value).is_integer() else float(value)
+    return int(value) if value == int(value) else float(value)
 
 
 def _term_words(term: FunctionTerm) -> str:
@@ -44,8 +58,8 @@ class Span:
     """The values a function term can take (bounds may be infinite)."""
 
     term: FunctionTerm
-    low: float
-    high: float
+    low: Value
+    high: Value
 
     def text(self) -> str:
         """`(quantity-kit kit_1 part_a_tray) is always 0`, `... is at most 4`."""
@@ -160,15 +174,15 @@ class Bound:
 
     goals: tuple[Comparison, ...]
     terms: tuple[FunctionTerm, ...]
-    targets: tuple[float, ...]
-    starts: tuple[float, ...]
+    targets: tuple[Value, ...]
+    starts: tuple[Value, ...]
     target_terms: tuple[FunctionTerm | None, ...]
-    needed: float
-    reachable: float
+    needed: Value
+    reachable: Value
     rising: bool
     #: The action that moves the terms, and by how much each time.
     mover: str
-    step: float
+    step: Value
     limit: tuple[Use, ...]
     #: The facts at the end of `limit` that the init states, and the objects they differ by.
     supply: int
@@ -207,9 +221,10 @@ class Bound:
             return f"no step of {self.mover} can happen"
         way = "adds" if self.step > 0 else "takes"
         said = []
+        step = number_text(magnitude(self.step))
         for k, use in enumerate(self.limit):
             what = use.uses.text()
-            said.append(f"{self.mover} {way} {number_text(abs(self.step))} for each {what} it "
+            said.append(f"{self.mover} {way} {step} for each {what} it "
                         "uses up" if k == 0 else
                         f"{use.action} makes that hold once for each {what}")
             if use.initially and k < len(self.limit) - 1:
@@ -245,14 +260,14 @@ def _pattern(terms: tuple[FunctionTerm | None, ...], over: str) -> str:
     return " ".join((first.function, *args))
 
 
-def _targets(terms: tuple[FunctionTerm, ...], targets: tuple[float, ...]) -> str:
+def _targets(terms: tuple[FunctionTerm, ...], targets: tuple[Value, ...]) -> str:
     """`5 each, 6 for kit_3`: the values asked, the commonest first."""
     varying = [j for j, a in enumerate(terms[0].args) if any(t.args[j] != a for t in terms)]
 
-    def named(term: FunctionTerm, value: float) -> str:
+    def named(term: FunctionTerm, value: Value) -> str:
         return f"{number_text(value)} for {' '.join(term.args[j] for j in varying)}"
 
-    counts: dict[float, int] = {}
+    counts: dict[Value, int] = {}
     for t in targets:
         counts[t] = counts.get(t, 0) + 1
     common = max(sorted(counts), key=lambda v: counts[v])

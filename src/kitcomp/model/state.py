@@ -25,8 +25,9 @@ from kitcomp.model.problem import Problem
 from kitcomp.model.soap import Atom, Comparison, Condition, FunctionTerm, Literal, Numeric
 
 
-def compare(comparator: str, left: Number, right: Number) -> bool:
-    """`left comparator right` for the PDDL comparators, exactly."""
+def compare(comparator: str, left: Number | float, right: Number | float) -> bool:
+    """`left comparator right` for the PDDL comparators, exactly (a float compares with a
+    fraction exactly too)."""
     if comparator == "<":
         return left < right
     if comparator == "<=":

@@ -29,12 +29,13 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from kitcomp.model import Compiled, FunctionTerm, Literal, NumericEffect
+from kitcomp.model.reason import Value
 from kitcomp.planning.joins import INF, Facts, Row, Shape, objects_by_type, shape_of
 
 #: A row of a table: an object per slot, None for any object.
 Key = tuple[str | None, ...]
 Fixed = tuple[tuple[str, str], ...]
-Layer = dict[Key, float]
+Layer = dict[Key, Value]
 
 
 @dataclass
@@ -44,7 +45,7 @@ class Table:
 
     slots: tuple[str, ...]
     literal: int
-    rows: dict[Key, float] = field(default_factory=dict)
+    rows: dict[Key, Value] = field(default_factory=dict)
     sources: dict[Key, list[Key]] = field(default_factory=dict)
 
     def matching(self, given: Mapping[str, str]) -> list[Key]:
@@ -53,7 +54,7 @@ class Table:
         choices = [(given[s], None) if s in given else (None,) for s in self.slots]
         return [k for k in itertools.product(*choices) if k in self.rows]
 
-    def at(self, given: Mapping[str, str]) -> float:
+    def at(self, given: Mapping[str, str]) -> Value:
         """How often steps with parameters `given` (every slot) can happen."""
         return sum(self.rows[k] for k in self.matching(given))
 
@@ -66,7 +67,7 @@ class Mover:
     shape: Shape
     fixed: Fixed
     update: str
-    amount: float
+    amount: Value
     slots: tuple[str, ...]
 
 
@@ -76,9 +77,9 @@ class Reach:
     raise or lower it."""
 
     term: FunctionTerm
-    start: float
-    high: float
-    low: float
+    start: Value
+    high: Value
+    low: Value
     raising: tuple[Mover, ...]
     lowering: tuple[Mover, ...]
 
@@ -258,9 +259,10 @@ class Counter:
         start = self.values.get(term)
         if start is None:
             return None
-        high = low = start
-        up: float = 0
-        down: float = 0
+        high: Value = start
+        low: Value = start
+        up: Value = 0
+        down: Value = 0
         raising: list[Mover] = []
         lowering: list[Mover] = []
         for shape, effect in self.movers.get(term.function, ()):
@@ -289,7 +291,7 @@ class Counter:
             high, low = min(high, high_r), max(low, low_r)
         return Reach(term, start, high, low, tuple(raising), tuple(lowering))
 
-    def times(self, mover: Mover) -> float:
+    def times(self, mover: Mover) -> Value:
         """How often the mover's steps can happen."""
         table = self.fires(mover.shape, mover.slots)
         return INF if table is None else table.at(dict(mover.fixed))

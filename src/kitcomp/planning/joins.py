@@ -18,6 +18,7 @@ from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 
 from kitcomp.model import Action, Atom, Comparison, Domain, FunctionTerm, Literal, Problem
+from kitcomp.model.reason import Value
 from kitcomp.model.state import compare
 
 Row = tuple[str, ...]
@@ -25,7 +26,7 @@ Row = tuple[str, ...]
 Term = tuple[str, Row]
 INF = float("inf")
 #: A range of values, lowest and highest: a value never reached lies outside it.
-Range = tuple[float, float]
+Range = tuple[Value, Value]
 ANY: Range = (-INF, INF)
 
 
@@ -33,7 +34,7 @@ class Facts:
     """Ground atoms by predicate, with the indexes joins ask for, and a range of values per
     ground function term (a term the init leaves undefined may take any value)."""
 
-    def __init__(self, atoms: Iterable[Atom], values: Iterable[tuple[FunctionTerm, float]]
+    def __init__(self, atoms: Iterable[Atom], values: Iterable[tuple[FunctionTerm, Value]]
                  ) -> None:
         self.rel: dict[str, set[Row]] = {}
         self._indexes: dict[str, dict[tuple[int, ...], dict[Row, list[Row]]]] = {}
@@ -140,7 +141,7 @@ def term_vars(c: Comparison) -> set[str]:
     return {a for t in c.terms() for a in t.args}
 
 
-def side_range(facts: Facts, side: FunctionTerm | float,
+def side_range(facts: Facts, side: FunctionTerm | Value,
                binding: Mapping[str, str] | None = None) -> Range:
     """The range of a comparison side under `binding` (of every variable it has; None: the
     side is ground)."""

@@ -17,6 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from kitcomp.model import Compiled, Literal, NumericEffect
+from kitcomp.model.reason import Value
 from kitcomp.planning.joins import (
     INF,
     Facts,
@@ -101,7 +102,7 @@ def _widen(facts: Facts, update: NumericEffect, args: Row) -> bool:
     return True
 
 
-def widened(old: Range, update: str, value: float) -> Range:
+def widened(old: Range, update: str, value: Value) -> Range:
     """A range after an update applied any number of times."""
     lo, hi = old
     if update == "assign":

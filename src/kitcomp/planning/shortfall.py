@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 from kitcomp.model import Atom, Comparison, FunctionTerm, Literal, NumericEffect
 from kitcomp.model.kitting import natural_key
-from kitcomp.model.reason import Bound, Reason, Span, Unreachable, Use
+from kitcomp.model.reason import Bound, Reason, Span, Unreachable, Use, Value, magnitude
 from kitcomp.planning.bounds import Counter, Key, Mover, Reach, Table
 from kitcomp.planning.joins import Row, Shape
 
@@ -29,7 +29,7 @@ class Ask:
 
     goal: Comparison
     reach: Reach
-    target: float
+    target: Value
     target_term: FunctionTerm | None
     rising: bool
     strict: bool
@@ -52,7 +52,7 @@ def bound_reason(counter: Counter, goals: Iterable[Literal | Comparison]) -> Rea
     return _shared(counter, asks)
 
 
-def _fixed_value(counter: Counter, side: FunctionTerm | float) -> float | None:
+def _fixed_value(counter: Counter, side: FunctionTerm | Value) -> Value | None:
     if not isinstance(side, FunctionTerm):
         return side
     reach = counter.reach(side)
@@ -94,7 +94,7 @@ def _single(counter: Counter, ask: Ask) -> Reason:
                  _step(mover), limit, supply, objects)
 
 
-def _step(mover: Mover) -> float:
+def _step(mover: Mover) -> Value:
     return mover.amount if mover.update == "increase" else -mover.amount
 
 
@@ -124,7 +124,7 @@ def _shared(counter: Counter, asks: Sequence[Ask]) -> Bound | None:
         mover, row = movers[key]
         table = counter.fires(mover.shape, mover.slots)
         assert table is not None
-        reachable = abs(_step(mover)) * table.rows[row]
+        reachable = magnitude(_step(mover)) * table.rows[row]
         needed = sum(_need(a) for a in members.values())
         if needed > reachable:
             asks_in = sorted(members.values(), key=lambda a: asks.index(a))
@@ -139,7 +139,7 @@ def _shared(counter: Counter, asks: Sequence[Ask]) -> Bound | None:
     return None
 
 
-def _need(ask: Ask) -> float:
+def _need(ask: Ask) -> Value:
     """How far the term must move the way asked (0: it starts where the goal asks)."""
     gap = ask.target - ask.reach.start
     return max(gap if ask.rising else -gap, 0)
