@@ -5,6 +5,8 @@ from __future__ import annotations
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
+from kitcomp.model.soap import Atom, Literal
+
 if TYPE_CHECKING:
     from kitcomp.execution.fmea import Diagnosis
     from kitcomp.execution.records import Report, StepRecord
@@ -14,14 +16,13 @@ if TYPE_CHECKING:
 
 
 def literal(predicate: str, args: Sequence[str], expected: bool = True) -> str:
-    """A literal as PDDL writes it: `(p a b)` or `(not (p a b))`."""
-    atom = f"({' '.join((predicate, *args))})"
-    return atom if expected else f"(not {atom})"
+    """A literal as PDDL writes it: `(p a b)` or `(not (p a b))` (kitcomp.model.text)."""
+    return Literal(Atom(predicate, tuple(args)), expected).text()
 
 
 def literal_text(check: Check) -> str:
     """A checked literal as PDDL writes it: `(p a b)` or `(not (p a b))`."""
-    return literal(check.predicate, check.args, check.expected)
+    return check.literal.text()
 
 
 def failed_literals(failed: Iterable[Mapping[str, Any]]) -> list[str]:

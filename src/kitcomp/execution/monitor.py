@@ -27,6 +27,7 @@ from kitcomp.model.plan import PlanResult, PlanStep
 from kitcomp.model.scene import Scene
 from kitcomp.model.semantics import Inapplicable, Semantics
 from kitcomp.model.state import State
+from kitcomp.model.text import sexp
 from kitcomp.perception.checks import Check, action_literals, run_checks
 from kitcomp.perception.evaluate import Evaluator
 from kitcomp.perception.observe import observe
@@ -295,6 +296,6 @@ def _check_stored(model: Compiled, saved: Checkpoint, source: str) -> None:
     terms += [("function", t.function, t.args) for t in saved.state.values]
     for kind, name, args in terms:
         if domain.misuse(kind, name, len(args)) or not all(a in types for a in args):
-            raise KitcompError(f"the world model is damaged: its state holds ({name} "
-                               f"{' '.join(args)}), which is not a fact of this cell; start "
-                               "again without --resume", source)
+            raise KitcompError(f"the world model is damaged: its state holds {sexp(name, args)}, "
+                               "which is not a fact of this cell; start again without --resume",
+                               source)

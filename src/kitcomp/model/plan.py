@@ -14,6 +14,7 @@ from types import MappingProxyType
 from typing import Literal, TextIO
 
 from kitcomp.model.reason import Reason
+from kitcomp.model.text import PLAIN, Naming, sexp
 
 Status = Literal["solved", "unsolvable", "timeout", "error"]
 #: The one status enum of plans and monitored runs (docs/json.md). A plan is "solved",
@@ -40,9 +41,9 @@ class PlanStep:
             raise ValueError("a plan step needs an action name")
         object.__setattr__(self, "args", tuple(self.args))
 
-    def text(self) -> str:
+    def text(self, names: Naming = PLAIN) -> str:
         """The step as PDDL prints it: `(take-part robot_1 part_a_1 ...)`."""
-        return f"({' '.join((self.action, *self.args))})"
+        return sexp(names.action(self.action), map(names.arg, self.args))
 
     def to_json(self) -> dict[str, object]:
         """`{"action": ..., "args": [...]}`: the one JSON form of a step (plan.json, the

@@ -47,6 +47,11 @@ class Check:
         """The checked atom."""
         return Atom(self.predicate, self.args)
 
+    @property
+    def literal(self) -> Literal:
+        """The checked literal: the atom, negated when it was expected false."""
+        return Literal(self.atom, self.expected)
+
     def to_json(self) -> dict[str, Any]:
         """The JSON form used by `kitcomp check-predicates --json` (schemas/check-predicates).
 
@@ -85,8 +90,8 @@ def require_objects(ev: Evaluator, atom: Atom) -> None:
     """ModelError unless every argument of `atom` is an object of the scene."""
     missing = [a for a in atom.args if not ev.scene.has(a)]
     if missing:
-        raise ModelError(f"{', '.join(missing)} not in the scene, needed by ({atom.predicate} "
-                         f"{' '.join(atom.args)})", ev.scene.source)
+        raise ModelError(f"{', '.join(missing)} not in the scene, needed by {atom.text()}",
+                         ev.scene.source)
 
 
 def candidates(ev: Evaluator, params: tuple[str, ...],

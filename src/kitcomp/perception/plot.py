@@ -64,7 +64,7 @@ def caption(checks: Sequence[Check]) -> str:
     for c in checks:
         if c.holds is None or c.ok:
             continue
-        atom = f"({' '.join((c.predicate, *c.args))})"
+        atom = c.atom.text()
         why = next(failing_gaps(c.detail), None)
         measured = f" — {why.relation}({', '.join(why.pair)}): {why.actual}" if why else ""
         lines.append(f"FAILED {atom}: expected {'true' if c.expected else 'false'}{measured}")

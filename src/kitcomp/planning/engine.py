@@ -222,7 +222,7 @@ def undefined_numeric(problem: Any) -> list[str]:
         for objects in itertools.product(*pools):
             term = fluent(*objects)
             if term not in given:
-                missing.append(f"({' '.join([fluent.name, *(o.name for o in objects)])})")
+                missing.append(FunctionTerm(fluent.name, tuple(o.name for o in objects)).text())
     return sorted(missing)
 
 

@@ -56,6 +56,7 @@ def undefined_values(model: Compiled) -> list[str]:
         pools = [[o.name for o in problem.objects if domain.is_subtype(o.type, p)]
                  for p in f.params]
         for args in itertools.product(*pools):
-            if FunctionTerm(f.name, args) not in given:
-                missing.append(f"({' '.join((f.name, *args))})")
+            term = FunctionTerm(f.name, args)
+            if term not in given:
+                missing.append(term.text())
     return missing
