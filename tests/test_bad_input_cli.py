@@ -104,8 +104,8 @@ def test_pddl_errors_name_the_file_and_line(tmp_path: Path) -> None:
 
 
 def test_unified_planning_names_the_file_at_fault(tmp_path: Path) -> None:
-    """With unified-planning alone reading the files, a problem it refuses is the problem's
-    fault, said in one line."""
+    """With unified-planning alone validating, a problem that uses an undeclared type is the
+    problem's fault, said in one line with its line: kitcomp's reader reads the files first."""
     good = tmp_path / "good"
     assert invoke(["compile", EXAMPLE, "-o", good]).exit_code == 0
     bad = tmp_path / "typo.pddl"
@@ -113,7 +113,10 @@ def test_unified_planning_names_the_file_at_fault(tmp_path: Path) -> None:
                    .replace("robot_1 - Robot", "robot_1 - Robott"), encoding="utf-8")
     result = invoke(["plan", "--domain", good / "domain.pddl", "--problem", bad,
                      "--validator", "unified-planning", "-o", tmp_path / "out"])
-    refused(result, bad, None, ("not a valid PDDL problem", "'robott' is not declared"))
+    line = next(n for n, text in enumerate(bad.read_text(encoding="utf-8").splitlines(), 1)
+                if "Robott" in text)
+    refused(result, bad, f"line {line}", ("object robot_1 is of type Robott",
+                                          "which the domain does not declare"))
     nothing_in(tmp_path / "out")
 
 
@@ -137,11 +140,11 @@ def test_a_killed_planner_is_an_error_that_says_so(tmp_path: Path,
                     "kill -9 $$\n", encoding="utf-8")
     java.chmod(0o755)
     monkeypatch.setenv("PATH", f"{fake}{os.pathsep}{os.environ['PATH']}")
-    import kitcomp.planning.enhsp as enhsp
+    from kitcomp.planning.java import java_major
 
-    enhsp._java_major.cache_clear()
+    java_major.cache_clear()
     result = invoke(["plan", EXAMPLE, "--json"])
-    enhsp._java_major.cache_clear()
+    java_major.cache_clear()
     assert result.exit_code == 5, result.stderr
     assert "killed by SIGKILL" in result.stderr
     assert "unsolvable" not in result.stderr

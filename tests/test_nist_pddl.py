@@ -75,16 +75,23 @@ def _spare_box_problem(tmp_path: Path) -> Path:
     return path
 
 
-def test_files_read_for_unified_planning_alone_are_read_by_kitcomp_when_needed(
-        tmp_path: Path) -> None:
-    """When unified-planning's validator refuses a problem, kitcomp's validates it: the files,
-    read for unified-planning only, are then read by kitcomp too."""
+def test_files_are_read_by_kitcomp_even_for_unified_planning_alone(tmp_path: Path) -> None:
+    """kitcomp's reader reads the files before any planner runs, whoever validates; a construct
+    outside its subset is left to unified-planning's reader, and kitcomp's validator, needed
+    later, refuses the files then."""
+    from kitcomp.errors import LoadError
     from kitcomp.planning.files import model_of, read_first
 
     domain, problem = NIST / "domain-kitting.pddl", _spare_box_problem(tmp_path)
-    later = read_first(domain, problem, parse=False)
+    assert read_first(domain, problem, need_model=False).model == read_first(domain,
+                                                                             problem).model
+    either = tmp_path / "either.pddl"
+    either.write_text(domain.read_text(encoding="utf-8").replace(
+        "?kit - Kit", "?kit - (either Kit KitTray)", 1), encoding="utf-8")
+    later = read_first(either, problem, need_model=False)
     assert later.model is None
-    assert model_of(later) == read_first(domain, problem).model
+    with pytest.raises(LoadError, match="more than one type"):
+        model_of(later)
 
 
 @needs_java

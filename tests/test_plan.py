@@ -120,8 +120,10 @@ def test_old_java_is_a_planning_error(monkeypatch: pytest.MonkeyPatch, tmp_path:
 def test_bad_planner_or_configuration(a2b2c1: Compiled) -> None:
     if JAVA_MISSING:
         pytest.skip(JAVA_MISSING)
-    with pytest.raises(PlanningError, match="no unified-planning oneshot planner named"):
+    with pytest.raises(PlanningError, match="unknown planner 'no-such-planner'"):
         plan(a2b2c1, planner="no-such-planner")
+    with pytest.raises(PlanningError, match="no unified-planning oneshot planner named"):
+        plan(a2b2c1, planner="up:no-such-planner")
     with pytest.raises(PlanningError, match="unknown ENHSP configuration 'sat-hmax'"):
         plan(a2b2c1, configuration="sat-hmax")
     with pytest.raises(PlanningError, match="unknown formulation"):

@@ -54,11 +54,16 @@ def test_timeout_exits_4(runner: CliRunner, tmp_path: Path) -> None:
     assert "timeout" in result.stderr and "unsolvable" not in result.stderr
 
 
-def test_missing_java_exits_2(runner: CliRunner) -> None:
+def test_missing_java_is_a_planner_error(runner: CliRunner) -> None:
+    """No Java is no bad input: exit 5, the planner-error status (README's exit table), with a
+    JSON error of kind "planning"."""
     result = runner.invoke(main, ["plan", str(EXAMPLE)], env={"PATH": "/nonexistent"})
-    assert result.exit_code == 2
+    assert result.exit_code == 5
     assert "Java" in result.stderr and "install" in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1
+    result = runner.invoke(main, ["plan", str(EXAMPLE), "--json"], env={"PATH": "/nonexistent"})
+    assert result.exit_code == 5
+    assert json.loads(result.stdout)["error"]["kind"] == "planning"
 
 
 @pytest.mark.parametrize("option", [["--formulation", "faithful"], ["--strategy", "whole"],

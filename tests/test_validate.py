@@ -23,7 +23,7 @@ from kitcomp.model import Compiled, FunctionTerm, PlanStep
 from kitcomp.pddl.emit import domain_text, problem_text
 from kitcomp.pddl.names import Names
 from kitcomp.pddl.read import read_pddl
-from kitcomp.planning import engine, plan
+from kitcomp.planning import plan, unified
 from kitcomp.planning.validate import check, check_pddl, validate
 from kitcomp.tools.generate import spec_for, write_cell
 from tests.conftest import JAVA_MISSING
@@ -40,7 +40,7 @@ class _Both:
     def __init__(self, model: Compiled) -> None:
         self.names = Names(model)
         self.pddl = read_pddl(domain_text(model, self.names), problem_text(model, self.names))
-        self.up = engine.build_problem(model, self.names)
+        self.up = unified.build_problem(model, self.names)
 
     def raw(self, steps: list[PlanStep]) -> list[tuple[str, tuple[str, ...]]]:
         return [(self.names.actions.pddl(s.action),
@@ -52,7 +52,8 @@ class _Both:
     def reference(self, steps: list[PlanStep]) -> str | None:
         """unified-planning's verdict (None: valid); a step it cannot even build is invalid."""
         try:
-            return engine.validation_message(self.up, self.raw(steps))
+            return unified.validation_message(
+                self.up, [PlanStep(a, args) for a, args in self.raw(steps)])
         except PlanningError as e:
             return str(e)
 

@@ -34,7 +34,13 @@ class EmitError(KitcompError):
 
 
 class PlanningError(KitcompError):
-    """The planner cannot be run or failed."""
+    """The planner cannot be run as asked (an unknown planner or configuration, a problem it
+    cannot plan)."""
+
+
+class PlannerUnavailable(PlanningError):
+    """The planner cannot run on this machine (no Java 17, a package not installed): the
+    command line exits with the planner-error status, 5, not the bad-input one."""
 
 
 class KitcompWarning(UserWarning):

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 
 import click
 
-from kitcomp.errors import KitcompError, KitcompWarning, LoadError
+from kitcomp.errors import KitcompError, KitcompWarning, LoadError, PlannerUnavailable
 
 if TYPE_CHECKING:
     from kitcomp.model.derivation import Origin
@@ -78,7 +78,8 @@ def reported(func: F) -> F:
             if kwargs.get("as_json"):
                 echo_json(error_json(e))
             click.echo(f"kitcomp: {e.message()}", err=True)
-            sys.exit(EXIT_BAD_INPUT)
+            # a planner that cannot run here (no Java 17) is a planner error, not bad input
+            sys.exit(PLAN_EXIT["error"] if isinstance(e, PlannerUnavailable) else EXIT_BAD_INPUT)
         except PlannerStopped as e:
             if kwargs.get("as_json"):
                 echo_json({"error": {"kind": "planning", "file": None, "where": None,

@@ -45,9 +45,12 @@ if TYPE_CHECKING:
 @click.option("--problem", "problem_file", type=click.Path(path_type=Path),
               help="PDDL problem for --domain.")
 @click.option("--planner", default="enhsp", show_default=True,
-              help="A unified-planning oneshot engine (enhsp, enhsp-opt, ... if installed).")
+              help="kitcomp's planners: enhsp (ENHSP run directly), enhsp-opt (ENHSP, optimal), "
+                   "lpg (needs kitcomp[lpg]); or up:NAME, a unified-planning engine "
+                   "(up:tamer, up:enhsp, ... where installed).")
 @click.option("--configuration", "configuration", default=None,
-              help="Planner configuration: an ENHSP preset such as sat-hmrphj, or flags.")
+              help="Planner configuration: an ENHSP preset such as sat-hmrphj or ENHSP flags "
+                   "such as '-h hadd -s gbfs'; LPG flags; key=value pairs for up:NAME.")
 @click.option("--formulation", type=click.Choice(["lifted", "faithful"]), default="lifted",
               show_default=True,
               help="lifted: plan with interchangeable parts counted, then bind concrete parts "

@@ -6,7 +6,9 @@ and assign by a number). Preconditions and goals are conjunctions; anything else
 conditional effects, arithmetic) is refused with a LoadError naming the construct.
 
 Names stay as the text spells them; a type of `object` (or none) is "object". Numeric values the
-init does not give stay absent: the model has no value for them.
+init does not give stay absent: the model has no value for them. Keywords are read in any letter
+case (`DEFINE`, `:ACTION`), as PDDL has them (`normal_case`). What the problem names is checked
+against what its domain declares (kitcomp.pddl.declared): an error names the line.
 
     >>> from kitcomp.pddl.read import read_pddl
     >>> model = read_pddl(domain_text, problem_text)           # doctest: +SKIP
@@ -16,6 +18,7 @@ init does not give stay absent: the model has no value for them.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterator
 from typing import Any
 
@@ -40,8 +43,34 @@ from kitcomp.model import (
     Problem,
 )
 from kitcomp.model.soap import condition_key, effect_key
+from kitcomp.pddl.declared import check_domain, check_problem
 
 OBJECT = "object"
+#: Words that are PDDL keywords right after an opening parenthesis.
+_OPENING = ("define", "domain", "problem", "and", "or", "not", "imply", "exists", "forall",
+            "when", "either", "increase", "decrease", "assign", "scale-up", "scale-down",
+            "minimize", "maximize")
+_KEYWORD = re.compile(r"(?<=\()(\s*)(" + "|".join(_OPENING) + r")(?![\w-])"
+                      r"|:[a-z][\w-]*|(?<=\s-\s)(?:object|number)(?![\w-])",
+                      re.IGNORECASE | re.ASCII)
+
+
+class Unsupported(LoadError):
+    """PDDL that is well formed but uses a construct outside the subset kitcomp reads."""
+
+
+def normal_case(text: str) -> str:
+    """`text` with its keywords in lower case (`(DEFINE (DOMAIN k)` -> `(define (domain k)`),
+    comments and names as they are; every line and column stays where it was."""
+    if not re.search(r"[A-Z]", text):
+        return text
+    lines = text.split("\n")
+    for i, line in enumerate(lines):
+        code, sep, comment = line.partition(";")
+        lowered = _KEYWORD.sub(lambda m: m.group(0).lower(), code)
+        if lowered != code:
+            lines[i] = lowered + sep + comment
+    return "\n".join(lines)
 
 
 def _fail(what: str, where: str) -> LoadError:
@@ -80,9 +109,11 @@ def read_pddl(domain_text: str, problem_text: str, *, domain_where: str = "domai
     from pddl.parser.domain import DomainParser
     from pddl.parser.problem import ProblemParser
 
-    domain = _domain(_parse(DomainParser(), domain_text, domain_where), domain_where)
+    domain_text, problem_text = normal_case(domain_text), normal_case(problem_text)
+    domain = _domain(_parse(DomainParser(), domain_text, domain_where), domain_text,
+                     domain_where)
     problem = _problem(_parse(ProblemParser(), problem_text, problem_where), domain,
-                       problem_where)
+                       problem_text, problem_where)
     return Compiled(domain, problem)
 
 
@@ -92,7 +123,8 @@ def read_pddl(domain_text: str, problem_text: str, *, domain_where: str = "domai
 def _type_of(term: Any, where: str) -> str:
     tags = sorted(str(t) for t in term.type_tags)
     if len(tags) > 1:
-        raise _fail(f"{term.name} is of more than one type ({' '.join(tags)}); use one", where)
+        raise Unsupported(f"{term.name} is of more than one type ({' '.join(tags)}); use one",
+                          where)
     return tags[0] if tags else OBJECT
 
 
@@ -106,9 +138,10 @@ def _types(parsed: Any) -> tuple[KittingClass, ...]:
     return tuple(sorted(classes, key=lambda c: c.name))
 
 
-def _domain(parsed: Any, where: str) -> Domain:
+def _domain(parsed: Any, text: str, where: str) -> Domain:
     if parsed.constants:
-        raise _fail("domain constants are not supported; declare them as problem objects", where)
+        raise Unsupported("domain constants are not supported; declare them as problem objects",
+                          where)
     predicates = sorted(
         (PredicateDef(str(p.name), tuple(_type_of(t, where) for t in p.terms))
          for p in parsed.predicates), key=lambda p: p.name)
@@ -116,8 +149,10 @@ def _domain(parsed: Any, where: str) -> Domain:
         (FunctionDef(str(f.name), tuple(_type_of(t, where) for t in f.terms))
          for f in parsed.functions), key=lambda f: f.name)
     actions = sorted((_action(a, where) for a in parsed.actions), key=lambda a: a.name)
+    types = _types(parsed)
+    check_domain(types, predicates, functions, actions, text, where)
     try:
-        return Domain(str(parsed.name), _types(parsed), tuple(predicates), tuple(functions),
+        return Domain(str(parsed.name), types, tuple(predicates), tuple(functions),
                       tuple(actions))
     except ValueError as e:
         raise _fail(str(e), where) from None
@@ -165,11 +200,25 @@ def _numeric(expr: Any, where: str) -> Numeric:
     from pddl.logic.functions import NumericFunction, NumericValue
 
     if isinstance(expr, NumericValue):
-        return float(expr.value)
+        return _number(expr.value, where)
     if isinstance(expr, NumericFunction):
         return FunctionTerm(str(expr.name), tuple(_name(t) for t in expr.terms))
-    raise _fail(f"unsupported numeric expression {expr}: kitcomp reads function terms and "
-                "numbers only", where)
+    raise Unsupported(f"unsupported numeric expression {expr}: kitcomp reads function terms "
+                      "and numbers only", where)
+
+
+def _number(value: Any, where: str) -> float:
+    """A number of the text; LoadError for one no planner holds (beyond a double's range)."""
+    try:
+        number = float(value)
+    except (OverflowError, ValueError):
+        number = float("inf")
+    if number in (float("inf"), float("-inf")) or number != number:
+        shown = str(value) if len(str(value)) <= 24 else f"{str(value)[:20]}... " \
+            f"({len(str(value))} digits)"
+        raise _fail(f"the number {shown} is beyond what a planner holds (a double's range)",
+                    where)
+    return number
 
 
 def _comparator(formula: Any) -> str | None:
@@ -195,8 +244,8 @@ def _conditions(formula: Any, where: str) -> Iterator[Condition]:
             continue
         comparator = _comparator(item)
         if comparator is None or len(item.operands) != 2:
-            raise _fail(f"unsupported condition {item}: kitcomp reads conjunctions of literals "
-                        "and comparisons", where)
+            raise Unsupported(f"unsupported condition {item}: kitcomp reads conjunctions of "
+                              "literals and comparisons", where)
         yield Comparison(comparator, _numeric(item.operands[0], where),
                          _numeric(item.operands[1], where))
 
@@ -217,18 +266,18 @@ def _effects(formula: Any, where: str) -> Iterator[EffectItem]:
         elif type(item) in updates:
             target, value = (_numeric(o, where) for o in item.operands)
             if not isinstance(target, FunctionTerm) or isinstance(value, FunctionTerm):
-                raise _fail(f"unsupported numeric effect {item}: kitcomp reads a function "
-                            "term changed by a number", where)
+                raise Unsupported(f"unsupported numeric effect {item}: kitcomp reads a "
+                                  "function term changed by a number", where)
             yield NumericEffect(updates[type(item)], target, value)
         else:
-            raise _fail(f"unsupported effect {item}: kitcomp reads literals and numeric "
-                        "updates", where)
+            raise Unsupported(f"unsupported effect {item}: kitcomp reads literals and "
+                              "numeric updates", where)
 
 
 # ------------------------------------------------------------------------------------- problem
 
 
-def _problem(parsed: Any, domain: Domain, where: str) -> Problem:
+def _problem(parsed: Any, domain: Domain, text: str, where: str) -> Problem:
     from pddl.logic.functions import EqualTo, NumericFunction, NumericValue
 
     objects = sorted(KittingObject(str(o.name), _type_of(o, where), "") for o in parsed.objects)
@@ -242,10 +291,11 @@ def _problem(parsed: Any, domain: Domain, where: str) -> Problem:
               and isinstance(fact.operands[1], NumericValue)):
             term = _numeric(fact.operands[0], where)
             assert isinstance(term, FunctionTerm)
-            values[term] = float(fact.operands[1].value)
+            values[term] = _number(fact.operands[1].value, where)
         else:
-            raise _fail(f"unsupported initial fact {fact}", where)
+            raise Unsupported(f"unsupported initial fact {fact}", where)
     goal = tuple(sorted(set(_conditions(parsed.goal, f"{where}: goal")), key=condition_key))
+    check_problem(domain, objects, atoms, values, goal, text, where)
     domain_name = str(parsed.domain_name) if parsed.domain_name is not None else domain.name
     try:
         return Problem(str(parsed.name), domain_name, tuple(_unique(objects, where)),

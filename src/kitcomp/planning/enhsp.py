@@ -1,38 +1,41 @@
-"""ENHSP, the bundled numeric planner: Java, presets and flags, a run on PDDL files, its verdict.
+"""ENHSP, the bundled numeric planner, run directly: presets and flags, a run, its verdict.
 
 ENHSP is run as `java -jar enhsp.jar -o DOMAIN -f PROBLEM -sp PLAN -npm FLAGS`, with the jar that
 the up-enhsp distribution ships (found without importing it, so no planning library is loaded).
 Statuses come from ENHSP's own output, never from a guess:
 
 * solved: ENHSP exited normally and wrote a plan file;
-* unsolvable: ENHSP exited normally with ``Problem unsolvable`` (search space exhausted; from a
-  configuration that prunes, such as helpful actions, a complete search confirms it), or with
-  ``Problem Detected as Unsolvable by AIBR during preprocessing`` and ``Unsolvable Problem``
-  (a reachability relaxation proved the goal unreachable);
+* unsolvable: ENHSP exited normally with ``Problem unsolvable`` (search space exhausted) from a
+  configuration that proves it, or with ``Problem Detected as Unsolvable by AIBR during
+  preprocessing`` and ``Unsolvable Problem`` (a reachability relaxation proved the goal
+  unreachable). A search that prunes or bounds (helpful actions or transitions, a cost bound,
+  enforced hill-climbing, ...; `proves_unsolvable`) proves nothing: a complete search
+  (`ENHSP_COMPLETE`) confirms its "unsolvable" first;
 * timeout: the time limit passed and the planner was killed;
 * error: anything else, with ENHSP's last error line in the message.
 
-The presets were chosen on measurements (docs/planning.md).
+Configurations are checked before ENHSP runs (`configure`): ENHSP itself runs its defaults for a
+name or value it does not know. The presets were chosen on measurements (docs/planning.md).
 """
 
 from __future__ import annotations
 
-import functools
 import importlib.util
 import os
 import re
-import shutil
 import signal
 import subprocess
 import tempfile
 import time
-from collections.abc import Sequence
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from kitcomp.errors import PlanningError
-from kitcomp.model.plan import Status
-from kitcomp.pddl.plans import RawStep, parse_plan_text
+from kitcomp.errors import PlannerUnavailable, PlanningError
+from kitcomp.model import PlanStep, Status
+from kitcomp.pddl.plans import parse_plan_text
+from kitcomp.planning.engine import ALL_FEATURES, Config, Feature, Formulation, Task, Verdict
+from kitcomp.planning.java import JAVA_INSTALL_HINT, check_java, jvm_options
 
 # ENHSP's preconfigured planners (`-planner NAME`). An unknown name makes ENHSP warn and fall back
 # to gbfs/hadd, so kitcomp refuses it instead. (There is no `sat-hmax`.)
@@ -60,86 +63,149 @@ ENHSP_LIFTED_DEFAULT = GBFS_HADD
 ENHSP_COMPLETE = GBFS_HADD
 #: Presets whose search prunes (helpful actions / transitions): exhausting it proves nothing.
 INCOMPLETE_PRESETS = frozenset({"sat-hmrph", "sat-hmrphj"})
-#: ENHSP planner names kitcomp runs itself: configurable ones, and ones with fixed flags.
-CONFIGURABLE = ("enhsp", "enhsp-any")
-FIXED = {"enhsp-opt": "-s WAStar -h hrmax"}
-ENGINES = (*CONFIGURABLE, *FIXED)
+#: enhsp-opt's fixed configuration.
+OPTIMAL = "-s WAStar -h hrmax"
 
 UNSOLVABLE_LINE = "Problem unsolvable"
 AIBR_UNSOLVABLE_LINE = "Problem Detected as Unsolvable by AIBR during preprocessing"
 PREPROCESSING_UNSOLVABLE_LINE = "Unsolvable Problem"
-JAVA_MIN_VERSION = 17
-JAVA_INSTALL_HINT = (
-    "the ENHSP planner needs Java 17 or newer on the PATH; install it, e.g. "
-    "`apt-get install openjdk-17-jre-headless` (Debian/Ubuntu), `dnf install "
-    "java-17-openjdk-headless` (Fedora) or `brew install openjdk@17` (macOS)"
-)
-#: JVM options for every planner run: a single-threaded collector (the planner is a short-lived
-#: single-threaded process; the parallel collector's threads only compete for the cores).
-JVM_OPTIONS = ("-XX:+UseSerialGC",)
-#: For a small problem, the JVM's first-tier compiler only: a search of a second or less spends
-#: most of its time before the optimising compiler pays off (0.58x and 0.60x the CPU time on
-#: the 100- and 300-part lifted problems, 9 and 16 kB; 1.2x on the 1,000-part one, 42 kB;
-#: docs/planning.md).
-QUICK_JVM_OPTIONS = ("-XX:TieredStopAtLevel=1",)
-QUICK_PROBLEM_BYTES = 24_000
 
 
-def jvm_options(problem: Path) -> tuple[str, ...]:
-    """The JVM options for a run on `problem` (chosen by the size of its text)."""
-    try:
-        small = problem.stat().st_size < QUICK_PROBLEM_BYTES
-    except OSError:
-        small = False
-    return (*JVM_OPTIONS, *QUICK_JVM_OPTIONS) if small else JVM_OPTIONS
+# --------------------------------------------------------------------------------------- flags
 
 
 @dataclass(frozen=True)
-class EngineConfig:
-    """What the planner is run with, and how the run is described."""
+class Flag:
+    """An ENHSP flag kitcomp passes on: the values it takes (None: a number; (): none) and
+    whether a search run with a value still proves a problem unsolvable when it is exhausted."""
 
-    flags: tuple[str, ...]
-    label: str
-    complete: bool
-
-
-@dataclass(frozen=True)
-class Verdict:
-    """One planner run: the status read from it, its plan (PDDL names) and a message."""
-
-    status: Status
-    plan: tuple[RawStep, ...] | None
-    message: str
-    seconds: float
-    proof: str = ""     # for "unsolvable": "search" (exhausted) or "preprocessing" (relaxation)
+    values: tuple[str, ...] | None
+    proves: Callable[[str], bool] = lambda value: True
 
 
-# ------------------------------------------------------------------------------------------ Java
+def _never(value: str) -> bool:
+    return False
 
 
-@functools.lru_cache(maxsize=8)
-def _java_major(java: str) -> int | None:
-    try:
-        done = subprocess.run([java, "-version"], capture_output=True, text=True, timeout=30,
-                              check=False)
-    except (OSError, subprocess.SubprocessError):
-        return None
-    found = re.search(r'version "(\d+)(?:\.(\d+))?', done.stderr + done.stdout)
-    if not found:
-        return None
-    major = int(found.group(1))
-    return int(found.group(2) or 0) if major == 1 else major
+#: Searches ENHSP has (it lower-cases the name; anything else silently runs its default);
+#: enforced hill-climbing (ehs) and IDA* (ida) do not prove a problem unsolvable.
+SEARCHES = ("gbfs", "lazygbfs", "wastar", "lazywastar", "ehs", "ida")
+COMPLETE_SEARCHES = frozenset({"gbfs", "lazygbfs", "wastar", "lazywastar"})
+#: Heuristics ENHSP has under these names (another name silently becomes a 0/1 heuristic).
+HEURISTICS = ("aibr", "blcost", "blind", "hadd", "hlm-lp", "hmax", "hmrp", "hradd", "hrmax")
+_NUMBER = None
+FLAGS: dict[str, Flag] = {
+    "-s": Flag(SEARCHES, lambda v: v.lower() in COMPLETE_SEARCHES),
+    "-h": Flag(HEURISTICS),
+    "-ha": Flag(("true", "false"), lambda v: v != "true"),      # helpful actions prune
+    "-ht": Flag(("true", "false"), lambda v: v != "true"),      # helpful transitions prune
+    "-planner": Flag(ENHSP_PRESETS, lambda v: v not in INCOMPLETE_PRESETS),
+    "-dl": Flag(_NUMBER, _never),                                # a bound on the plan's cost
+    "-wh": Flag(_NUMBER),
+    "-ties": Flag(("larger_g", "smaller_g", "arbitrary")),
+    "-red": Flag(("no", "brute", "smart")),
+    "-gro": Flag(("internal", "fd", "metricff", "naive"), lambda v: v == "internal"),
+    "-dap": Flag(()),
+    "-uch": Flag(()),
+    "-tolerance": Flag(_NUMBER, _never),                         # numeric semantics change
+    "-epsilon": Flag(_NUMBER, _never),
+    "-delta": Flag(_NUMBER, _never),
+    "-dp": Flag(_NUMBER, _never),
+    "-dh": Flag(_NUMBER, _never),
+    "-de": Flag(_NUMBER, _never),
+    "-dv": Flag(_NUMBER, _never),
+}
+LONG_FLAGS = {"--helpful-actions": "-ha", "--helpful-transitions": "-ht", "-d": "-delta",
+              "--redundant_constraints": "-red", "--grounding": "-gro", "--delta": "-delta",
+              "--delta_planning": "-dp", "--delta_heuristic": "-dh",
+              "--delta_execution": "-de", "--delta_validation": "-dv"}
+#: Flags kitcomp does not pass on, and why.
+REFUSED = {
+    **dict.fromkeys(("-o", "--domain", "-f", "--problem", "-sp", "-npm"),
+                    "kitcomp gives ENHSP its files and plan output itself"),
+    **dict.fromkeys(("-anytime", "-autoanytime", "-timeout"),
+                    "an anytime search does not end by itself; --timeout bounds a run"),
+    **dict.fromkeys(("-stopgro", "-ival", "-inputplan"), "it makes ENHSP not plan"),
+    **dict.fromkeys(("-silent", "-onlyplan", "-pt", "-pe", "--print-events-plan", "-pai",
+                     "-print_actions", "-sjr"), "it changes the output kitcomp reads"),
+    "-s wa_star_4": "ENHSP has no such search (it would run its default); use -s WAStar -wh 4",
+}
 
 
-def check_java() -> str:
-    """The path of `java` on the PATH; PlanningError if it is missing or older than Java 17."""
-    java = shutil.which("java")
-    if java is None:
-        raise PlanningError(f"java not found: {JAVA_INSTALL_HINT}")
-    major = _java_major(java)
-    if major is not None and major < JAVA_MIN_VERSION:
-        raise PlanningError(f"{java} is Java {major}: {JAVA_INSTALL_HINT}")
-    return java
+def _bad(text: str, why: str) -> PlanningError:
+    return PlanningError(f"ENHSP configuration {text!r}: {why}")
+
+
+def _value(text: str, flag: str, value: str | None) -> str:
+    """The value of `flag`, checked; PlanningError naming what is wrong."""
+    spec = FLAGS[flag]
+    if spec.values == ():
+        return ""
+    if value is None or (value.startswith("-") and spec.values is not None):
+        wanted = "a number" if spec.values is None else " or ".join(spec.values)
+        raise _bad(text, f"{flag} needs a value ({wanted})")
+    if spec.values is None:
+        try:
+            number = float(value)
+        except ValueError:
+            number = float("nan")
+        if number != number or number in (float("inf"), float("-inf")):
+            raise _bad(text, f"{flag} takes a finite number, not {value!r}")
+        return value
+    if f"{flag} {value}" in REFUSED:
+        raise _bad(text, f"{flag} {value}: {REFUSED[f'{flag} {value}']}")
+    known = value.lower() if flag == "-s" else value
+    if known not in spec.values:
+        raise _bad(text, f"{flag} takes {', '.join(spec.values)}; not {value!r}")
+    return value
+
+
+def parse_flags(text: str) -> list[tuple[str, str]]:
+    """ENHSP flags as (flag, value) pairs, each flag once, every name and value checked."""
+    words = text.split()
+    pairs: list[tuple[str, str]] = []
+    i = 0
+    while i < len(words):
+        given = words[i]
+        flag = LONG_FLAGS.get(given, given)
+        if given in REFUSED or flag in REFUSED:
+            raise _bad(text, f"{given}: {REFUSED.get(given) or REFUSED[flag]}")
+        if flag not in FLAGS:
+            what = "not a flag" if not given.startswith("-") else "not an ENHSP flag kitcomp " \
+                "passes on"
+            raise _bad(text, f"{given}: {what} (it passes {', '.join(FLAGS)})")
+        if any(f == flag for f, _ in pairs):
+            raise _bad(text, f"{given} is given twice")
+        takes = FLAGS[flag].values != ()
+        value = _value(text, flag, words[i + 1] if takes and i + 1 < len(words) else None)
+        pairs.append((flag, value))
+        i += 2 if takes else 1
+    if len(pairs) > 1 and any(f == "-planner" for f, _ in pairs):
+        raise _bad(text, "-planner sets every other flag itself; give the preset alone")
+    return pairs
+
+
+def proves_unsolvable(pairs: list[tuple[str, str]]) -> bool:
+    """Whether an exhausted search with these flags proves the problem unsolvable: only when
+    every flag says so (anything that prunes or bounds the search does not)."""
+    return all(FLAGS[flag].proves(value) for flag, value in pairs)
+
+
+def configure(text: str | None, default: str = ENHSP_DEFAULT) -> Config:
+    """The configuration of a preset name or of ENHSP flags (`default` when None)."""
+    chosen = default if text is None else " ".join(text.split())
+    if chosen in ENHSP_PRESETS:
+        chosen = f"-planner {chosen}"
+    if not chosen.startswith("-"):
+        raise PlanningError(f"unknown ENHSP configuration {chosen!r}: give a preset "
+                            f"({', '.join(ENHSP_PRESETS)}) or ENHSP flags such as {GBFS_HADD!r}")
+    pairs = parse_flags(chosen)
+    flags = tuple(w for pair in pairs for w in pair if w)
+    label = pairs[0][1] if pairs[0][0] == "-planner" else " ".join(flags)
+    return Config(label, flags, complete=proves_unsolvable(pairs))
+
+
+COMPLETE_CONFIG = configure(ENHSP_COMPLETE)
 
 
 def jar() -> Path:
@@ -150,45 +216,23 @@ def jar() -> Path:
         candidate = Path(folder) / "ENHSP" / "enhsp.jar"
         if candidate.is_file():
             return candidate
-    raise PlanningError("ENHSP's jar is not installed (the up-enhsp package provides it): "
-                        "pip install up-enhsp")
+    raise PlannerUnavailable("ENHSP's jar is not installed (the up-enhsp package provides it):"
+                             " pip install up-enhsp")
 
 
-# --------------------------------------------------------------------------------- configuration
+# ----------------------------------------------------------------------------------- verdicts
 
 
-def flags_prune(flags: Sequence[str]) -> bool:
-    """Whether ENHSP flags ask for a pruning search (helpful actions or transitions)."""
-    pairs = dict(zip(flags, [*flags[1:], ""], strict=True))
-    if pairs.get("-planner", "") in INCOMPLETE_PRESETS:
-        return True
-    return any(pairs.get(f, "").lower() == "true" for f in ("-ha", "-ht", "--helpful-actions",
-                                                           "--helpful-transitions"))
+@dataclass(frozen=True)
+class Run:
+    """One ENHSP process: the status read from it, its plan, a message and, for "unsolvable",
+    what proved it: "search" (exhausted) or "preprocessing" (a relaxation)."""
 
-
-def configure(planner: str, configuration: str | None, default: str = ENHSP_DEFAULT
-              ) -> EngineConfig:
-    """The configuration of an ENHSP planner: a preset name or flags (`default` when None)."""
-    if planner in FIXED:
-        if configuration is not None:
-            raise PlanningError(f"planner {planner} has a fixed configuration "
-                                f"({FIXED[planner]}); give none, or use planner enhsp")
-        return EngineConfig(tuple(FIXED[planner].split()), FIXED[planner], complete=True)
-    chosen = default if configuration is None else configuration.strip()
-    if chosen in ENHSP_PRESETS:
-        return EngineConfig(("-planner", chosen), chosen,
-                            complete=chosen not in INCOMPLETE_PRESETS)
-    if chosen.startswith("-"):
-        flags = tuple(chosen.split())
-        return EngineConfig(flags, chosen, complete=not flags_prune(flags))
-    raise PlanningError(f"unknown ENHSP configuration {chosen!r}: give a preset "
-                        f"({', '.join(ENHSP_PRESETS)}) or ENHSP flags such as {GBFS_HADD!r}")
-
-
-COMPLETE_CONFIG = EngineConfig(tuple(ENHSP_COMPLETE.split()), ENHSP_COMPLETE, complete=True)
-
-
-# ----------------------------------------------------------------------------------------- verdicts
+    status: Status
+    steps: tuple[PlanStep, ...]
+    message: str
+    seconds: float
+    proof: str = ""
 
 
 def last_error_line(err: str, out: str) -> str:
@@ -207,64 +251,68 @@ def last_error_line(err: str, out: str) -> str:
     return out_lines[-1] if out_lines else "no output"
 
 
-def read_verdict(exited_normally: bool, out: str, err: str, seconds: float) -> Verdict:
+def read_verdict(exited_normally: bool, out: str, err: str, seconds: float) -> Run:
     """Read ENHSP's output when it wrote no plan: unsolvable only when ENHSP says so."""
     lines = {ln.strip() for ln in out.splitlines()}
     crashed = not exited_normally or any(
         marker in err for marker in ("SEVERE", "Exception", "Error:"))
     if not crashed and UNSOLVABLE_LINE in lines:
-        return Verdict("unsolvable", None, f"ENHSP: {UNSOLVABLE_LINE}", seconds, "search")
+        return Run("unsolvable", (), f"ENHSP: {UNSOLVABLE_LINE}", seconds, "search")
     if not crashed and AIBR_UNSOLVABLE_LINE in lines and PREPROCESSING_UNSOLVABLE_LINE in lines:
-        return Verdict("unsolvable", None, f"ENHSP: {AIBR_UNSOLVABLE_LINE}", seconds,
-                       "preprocessing")
-    return Verdict("error", None, f"ENHSP: {last_error_line(err, out)}", seconds)
+        return Run("unsolvable", (), f"ENHSP: {AIBR_UNSOLVABLE_LINE}", seconds, "preprocessing")
+    return Run("error", (), f"ENHSP: {last_error_line(err, out)}", seconds)
 
 
-def _killed(returncode: int) -> str:
+def killed(returncode: int) -> str:
+    """`killed by SIGKILL` for a process's negative return code."""
     try:
         return f"killed by {signal.Signals(-returncode).name}"
     except ValueError:
         return f"killed by signal {-returncode}"
 
 
-# -------------------------------------------------------------------------------------------- runs
+def steps_of(text: str) -> tuple[PlanStep, ...]:
+    """A planner's plan file as steps (ValueError naming a line that is no step)."""
+    return tuple(PlanStep(action, args) for action, args in parse_plan_text(text))
 
 
-def run(domain: Path, problem: Path, config: EngineConfig, timeout: float | None) -> Verdict:
-    """One ENHSP run on PDDL files."""
+# --------------------------------------------------------------------------------------- runs
+
+
+def run(domain: Path, problem: Path, flags: tuple[str, ...], timeout: float | None) -> Run:
+    """One ENHSP process on PDDL files."""
     java = check_java()
     started = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="kitcomp-enhsp-") as tmp:
         plan_file = Path(tmp) / "plan.txt"
         cmd = [java, *jvm_options(problem), "-jar", str(jar()), "-o", str(domain),
-               "-f", str(problem), "-sp", str(plan_file), "-npm", *config.flags]
+               "-f", str(problem), "-sp", str(plan_file), "-npm", *flags]
         try:
             proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                     text=True, errors="replace", start_new_session=True)
         except OSError as e:
-            raise PlanningError(f"cannot run ENHSP: {e}; {JAVA_INSTALL_HINT}") from e
+            raise PlannerUnavailable(f"cannot run ENHSP: {e}; {JAVA_INSTALL_HINT}") from e
         try:
             out, err = proc.communicate(timeout=timeout)
         except subprocess.TimeoutExpired:
-            _kill(proc)
-            seconds = time.perf_counter() - started
-            return Verdict("timeout", None, f"no plan within {timeout:g} s", seconds)
+            kill(proc)
+            return Run("timeout", (), f"no plan within {timeout:g} s",
+                       time.perf_counter() - started)
         seconds = time.perf_counter() - started
         if proc.returncode < 0:
-            return Verdict("error", None, f"ENHSP was {_killed(proc.returncode)}: "
-                           f"{last_error_line(err, out)}", seconds)
+            return Run("error", (), f"ENHSP was {killed(proc.returncode)}: "
+                       f"{last_error_line(err, out)}", seconds)
         if proc.returncode == 0 and plan_file.is_file():
-            text = plan_file.read_text(encoding="utf-8-sig", errors="replace")
             try:
-                steps = parse_plan_text(text)
+                steps = steps_of(plan_file.read_text(encoding="utf-8-sig", errors="replace"))
             except ValueError as e:
-                return Verdict("error", None, f"ENHSP's plan cannot be read: {e}", seconds)
-            return Verdict("solved", tuple(steps), "", seconds)
+                return Run("error", (), f"ENHSP's plan cannot be read: {e}", seconds)
+            return Run("solved", steps, "", seconds)
         return read_verdict(proc.returncode == 0, out, err, seconds)
 
 
-def _kill(proc: subprocess.Popen[str]) -> None:
-    """Kill the planner and everything it started; reap it."""
+def kill(proc: subprocess.Popen[str]) -> None:
+    """Kill a planner and everything it started; reap it."""
     try:
         os.killpg(proc.pid, signal.SIGKILL)
     except OSError:
@@ -272,20 +320,49 @@ def _kill(proc: subprocess.Popen[str]) -> None:
     proc.communicate()
 
 
-def solve(domain: Path, problem: Path, config: EngineConfig,
-          timeout: float | None) -> tuple[Verdict, str]:
-    """Run ENHSP; confirm a pruned search's "unsolvable" with a complete one.
-
-    Returns the verdict and a label of what was run.
-    """
-    first = run(domain, problem, config, timeout)
+def solve_files(domain: Path, problem: Path, config: Config, timeout: float | None) -> Verdict:
+    """Run ENHSP; confirm a pruned search's "unsolvable" with a complete one."""
+    first = run(domain, problem, config.args, timeout)
     if first.status != "unsolvable" or first.proof != "search" or config.complete:
-        return first, config.label
+        return Verdict(first.status, first.steps, first.message, first.seconds, config.label)
     left = None if timeout is None else timeout - first.seconds
     label = f"{config.label}, then {ENHSP_COMPLETE}"
     if left is not None and left <= 0:
-        return Verdict("timeout", None, "the pruned search found no plan; no time was left "
-                       "to prove the problem unsolvable", first.seconds), label
-    second = run(domain, problem, COMPLETE_CONFIG, left)
-    return Verdict(second.status, second.plan, second.message,
-                   first.seconds + second.seconds), label
+        return Verdict("timeout", (), "the pruned search found no plan; no time was left "
+                       "to prove the problem unsolvable", first.seconds, label)
+    second = run(domain, problem, COMPLETE_CONFIG.args, left)
+    return Verdict(second.status, second.steps, second.message,
+                   first.seconds + second.seconds, label)
+
+
+# ------------------------------------------------------------------------------------- engine
+
+
+class Enhsp:
+    """ENHSP run directly (kitcomp.planning.engine.Engine): configurable, or with `fixed`
+    flags."""
+
+    def __init__(self, name: str, fixed: str | None = None) -> None:
+        self.name, self.fixed = name, fixed
+
+    def supports(self) -> frozenset[Feature]:
+        return ALL_FEATURES
+
+    def check(self) -> None:
+        check_java()
+        jar()
+
+    def configure(self, text: str | None, formulation: Formulation) -> Config:
+        if self.fixed is None:
+            default = ENHSP_LIFTED_DEFAULT if formulation == "lifted" else ENHSP_DEFAULT
+            return configure(text, default)
+        if text is not None:
+            raise PlanningError(f"planner {self.name} has a fixed configuration "
+                                f"({self.fixed}); give none, or use planner enhsp")
+        return Config(self.fixed, tuple(self.fixed.split()))
+
+    def solve(self, task: Task, config: Config, timeout: float | None) -> Verdict:
+        from kitcomp.planning.files import written
+
+        with written(task) as (domain, problem):
+            return solve_files(domain, problem, config, timeout)

@@ -77,7 +77,7 @@ class _Reader:
     def __init__(self, domain: Domain, objects: Sequence[KittingObject], among: str) -> None:
         from unified_planning.io import PDDLReader
 
-        from kitcomp.planning.engine import build_schema, environment
+        from kitcomp.planning.unified import build_schema, environment
 
         self.domain, self.among = domain, among
         self.types = {o.name.lower(): o.type for o in objects}

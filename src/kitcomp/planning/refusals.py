@@ -9,11 +9,11 @@ Why a problem has no plan is said by kitcomp.planning.reasons.
 
 from __future__ import annotations
 
-import itertools
 from typing import Any, TypeVar, cast
 
 from kitcomp.errors import warn
-from kitcomp.model import Compiled, FunctionTerm
+from kitcomp.model import Compiled
+from kitcomp.planning.engine import undefined_values
 
 #: How many undefined values a warning names before it says how many more there are.
 SHOWN = 3
@@ -32,7 +32,7 @@ def validator_for_problem(problem: Any, validator: V) -> V:
     """As `validator_for_model`, for a problem unified-planning has read."""
     if validator == "kitcomp" or problem is None:
         return validator
-    from kitcomp.planning.engine import undefined_numeric
+    from kitcomp.planning.unified import undefined_numeric
 
     return _instead(undefined_numeric(problem), validator)
 
@@ -47,15 +47,3 @@ def _instead(undefined: list[str], validator: V) -> V:
     return cast(V, "kitcomp")
 
 
-def undefined_values(model: Compiled) -> list[str]:
-    """The function terms over the problem's objects that its init gives no value, as PDDL."""
-    domain, problem = model.domain, model.problem
-    given = {t for t, _ in problem.values}
-    missing = []
-    for f in domain.functions:
-        pools = [[o.name for o in problem.objects if domain.is_subtype(o.type, p)]
-                 for p in f.params]
-        for args in itertools.product(*pools):
-            if FunctionTerm(f.name, args) not in given:
-                missing.append(f"({' '.join((f.name, *args))})")
-    return missing

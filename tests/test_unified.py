@@ -15,7 +15,7 @@ import pytest
 import kitcomp
 from kitcomp.model import Compiled
 from kitcomp.pddl.emit import domain_text, problem_text
-from kitcomp.planning import engine
+from kitcomp.planning import unified
 from kitcomp.planning.lifted import abstraction
 from kitcomp.tools.generate import spec_for, write_cell
 
@@ -62,8 +62,8 @@ def test_built_problem_equals_the_emitted_text(cells: dict[str, Compiled], name:
     from unified_planning.io import PDDLReader
 
     model = cells[name]
-    built = engine.build_problem(model)
-    read = PDDLReader(environment=engine.environment()).parse_problem_string(
+    built = unified.build_problem(model)
+    read = PDDLReader(environment=unified.environment()).parse_problem_string(
         domain_text(model), problem_text(model))
     ours, theirs = _summary(built), _summary(read)
     for key in ours:

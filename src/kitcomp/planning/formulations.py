@@ -1,0 +1,172 @@
+"""Which task is solved for a model, and how its plan is bound: faithful, lifted, per kit.
+
+* faithful: the per-part problem; its plan is the plan.
+* lifted: the counted problem (kitcomp.planning.lifted); its plan is bound to concrete parts.
+  When it has no plan, its plan cannot be bound, counting does not apply, or the engine cannot
+  plan it, the faithful problem is planned with the time left and its own configuration
+  (`fallback`), and the message says why.
+* per kit: a goal of independent kits planned one kit after the other, sub-plans reused by
+  renaming (kitcomp.planning.decompose); when a kit fails, the whole problem is planned.
+
+Each plan is validated against the faithful problem (kitcomp.planning.flow.validated).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import replace
+from typing import Literal
+
+from kitcomp.errors import PlanningError
+from kitcomp.model import Compiled, PlanResult, PlanStep, Status
+from kitcomp.model.state import State
+from kitcomp.planning.decompose import Split, plan_per_kit, split_goal
+from kitcomp.planning.engine import Config, Formulation, needs, refusal
+from kitcomp.planning.flow import Request, solve, validated
+from kitcomp.planning.lifted import Abstraction, BindError, abstraction, bind
+from kitcomp.progress import Progress, reported
+
+Strategy = Literal["auto", "whole", "per-kit"]
+STRATEGIES: tuple[Strategy, ...] = ("auto", "whole", "per-kit")
+FORMULATIONS: tuple[Formulation, ...] = ("lifted", "faithful")
+#: "auto" plans kit by kit from this many kits on; below it the whole problem is as fast
+#: (docs/scale.md has the measurements).
+PER_KIT_FROM = 3
+BOUND = "bound to concrete parts and validated against the faithful problem"
+
+
+def faithful(request: Request, model: Compiled, config: Config) -> PlanResult:
+    """The per-part problem: solve, validate."""
+    found = reported(request.progress, "planning (faithful)", 1,
+                     lambda: solve(request, config, model))
+    verdict, times = found.verdict, {"plan": found.verdict.seconds}
+    if verdict.status != "solved":
+        return request.result(verdict.status, verdict.label, times, verdict.message)
+    return validated(request, model, found.steps, verdict.label, times,
+                     "the planner's plan does not validate", "validated")
+
+
+def _label(ab: Abstraction, ran: str) -> str:
+    return f"{ran} (lifted: {ab.parts} parts in {len(ab.groups)} groups)"
+
+
+def lifted(request: Request, model: Compiled, ab: Abstraction, config: Config) -> PlanResult:
+    """The counted problem: solve, bind parts, validate against the faithful problem."""
+    found = reported(request.progress, "planning (lifted)", 1,
+                     lambda: solve(request, config, ab.lifted))
+    verdict, label = found.verdict, _label(ab, found.verdict.label)
+    times = {"plan": verdict.seconds}
+    if verdict.status == "timeout":
+        return request.result("timeout", label, times, f"{verdict.message} (lifted)")
+    if verdict.status != "solved":
+        return fallback(request, model, config, times, label, verdict.message or verdict.status)
+    started = time.perf_counter()
+    try:
+        steps = reported(request.progress, "binding parts", 1,
+                         lambda: bind(ab, found.steps, State.initial(model.problem)))
+    except BindError as e:
+        times["bind"] = time.perf_counter() - started
+        return fallback(request, model, config, times, label, str(e))
+    times["bind"] = time.perf_counter() - started
+    return validated(request, model, steps, label, times, "the bound plan does not validate "
+                     "against the faithful problem", BOUND)
+
+
+def fallback(request: Request, model: Compiled, config: Config, times: dict[str, float],
+             label: str, why: str) -> PlanResult:
+    """The faithful problem, with its own configuration and the time left, after the lifted
+    one gave no plan (`why`)."""
+    left = request.left()
+    if left is not None and left <= 0:
+        return request.result("timeout", label, times,
+                              f"lifted: {why}; no time left for the faithful problem")
+    result = faithful(request, model, request.engine.configure(config.faithful, "faithful"))
+    merged = {k: times.get(k, 0.0) + result.times.get(k, 0.0) for k in {*times, *result.times}}
+    return replace(result, configuration=f"{label}, then {result.configuration} (faithful)",
+                   times=merged, message=f"lifted: {why}; faithful: {result.message}")
+
+
+def strategy_split(ab: Abstraction | None, model: Compiled, strategy: Strategy
+                   ) -> tuple[Split | None, str]:
+    """The split to plan per kit (None: plan whole), and a note when per-kit was asked for but
+    does not apply."""
+    if strategy == "whole":
+        return None, ""
+    split = split_goal(ab.lifted if ab is not None else model)
+    if split is None:
+        return None, ("per-kit: the goal does not split into independent parts (a condition "
+                      "ties two of them, or there is one)" if strategy == "per-kit" else "")
+    if strategy == "auto" and len(split.groups) < PER_KIT_FROM:
+        return None, ""
+    return split, ""
+
+
+def per_kit(request: Request, model: Compiled, ab: Abstraction | None, config: Config,
+            split: Split, progress: Progress) -> PlanResult | tuple[str, dict[str, float]]:
+    """Plan kit by kit; the result, or why the whole problem must be planned instead and the
+    seconds spent."""
+    target = ab.lifted if ab is not None else model
+    planner_seconds: list[float] = []
+
+    def sub_solve(sub: Compiled) -> tuple[Status, Sequence[PlanStep], str]:
+        found = solve(request, config, sub)
+        planner_seconds.append(found.verdict.seconds)
+        return found.verdict.status, found.steps, found.verdict.message
+
+    started = time.perf_counter()
+    outcome = plan_per_kit(target, split, sub_solve, progress)
+    times = {"plan": time.perf_counter() - started, "planner": sum(planner_seconds)}
+    if outcome.status != "solved":
+        return outcome.message, {"per-kit": times["plan"], "planner": times["planner"]}
+    steps, label = outcome.steps, config.label
+    if ab is not None:
+        label = _label(ab, label)
+        started = time.perf_counter()
+        try:
+            steps = reported(progress, "binding parts", 1, lambda: tuple(bind(
+                ab, outcome.steps, State.initial(model.problem))))
+        except BindError as e:
+            return str(e), {"per-kit": times["plan"], "planner": times["planner"]}
+        times["bind"] = time.perf_counter() - started
+    return validated(request, model, steps, label, times, "the per-kit plan does not validate "
+                     "against the faithful problem", f"planned per {split.key_type} "
+                     f"({outcome.message}) and validated against the faithful problem",
+                     strategy="per-kit")
+
+
+def plan_model(request: Request, model: Compiled, formulation: Formulation,
+               strategy: Strategy, progress: Progress) -> PlanResult:
+    """Plan a model as `formulation` and `strategy` say (see the module docstring)."""
+    started = time.perf_counter()
+    ab, config = None, request.engine.configure(request.text, formulation)
+    if formulation == "lifted":
+        try:
+            ab = abstraction(model)
+        except PlanningError as e:
+            return _compiled(started, fallback(request, model, config, {}, "lifted", str(e)))
+        refused = refusal(request.engine.name, request.engine.supports(), needs(ab.lifted))
+        if refused:
+            return _compiled(started, fallback(request, model, config, {}, "lifted", refused))
+    split, note = strategy_split(ab, model, strategy)
+    spent = {"compile": time.perf_counter() - started}
+    if split is not None:
+        done = per_kit(request, model, ab, config, split, progress)
+        if isinstance(done, PlanResult):
+            return replace(done, times={**done.times, **spent})
+        why, per_kit_times = done
+        spent.update(per_kit_times)
+        left = request.left()
+        if left is not None and left <= 0:
+            return request.result("timeout", config.label, spent,
+                                  f"no plan within {request.timeout:g} s (per-kit: {why})",
+                                  strategy="per-kit")
+        note = f"per-kit: {why}"
+    result = lifted(request, model, ab, config) if ab is not None else \
+        faithful(request, model, config)
+    result = replace(result, times={**result.times, **spent})
+    return replace(result, message=f"{note}; whole: {result.message}") if note else result
+
+
+def _compiled(started: float, result: PlanResult) -> PlanResult:
+    return replace(result, times={**result.times, "compile": time.perf_counter() - started})
