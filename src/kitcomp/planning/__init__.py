@@ -23,7 +23,6 @@ from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
 
-from kitcomp.errors import PlanningError
 from kitcomp.model import Compiled, PlanResult, PlanStep, Status
 from kitcomp.planning import checking, refusals, registry
 from kitcomp.planning.checking import DEFAULT_VALIDATOR, VALIDATORS, Validator
@@ -31,26 +30,16 @@ from kitcomp.planning.engine import Formulation, needs
 from kitcomp.planning.enhsp import ENHSP_DEFAULT, ENHSP_LIFTED_DEFAULT, ENHSP_PRESETS
 from kitcomp.planning.files import read_first, texts_for_up
 from kitcomp.planning.flow import Request, check_supported, plan_files, seconds_allowed
-from kitcomp.planning.formulations import (
-    FORMULATIONS,
-    PER_KIT_FROM,
-    STRATEGIES,
-    Strategy,
-    plan_model,
-)
+from kitcomp.planning.formulations import PER_KIT_FROM, Strategy, check_choices, plan_model
 from kitcomp.planning.java import check_java
 from kitcomp.planning.reasons import explained, proven_unsolvable
+from kitcomp.planning.registry import planners
 from kitcomp.planning.validate import ReadBack
 from kitcomp.progress import Progress, silent
 
 __all__ = ["DEFAULT_VALIDATOR", "ENHSP_DEFAULT", "ENHSP_LIFTED_DEFAULT", "ENHSP_PRESETS",
            "PER_KIT_FROM", "VALIDATORS", "PlanResult", "PlanStep", "Status", "Validator",
            "check_java", "oneshot_planners", "plan", "plan_pddl", "planners", "validate"]
-
-
-def planners() -> list[str]:
-    """The planner names: kitcomp's own engines and unified-planning's installed ones (up:NAME)."""
-    return registry.planners()
 
 
 def oneshot_planners() -> list[str]:
@@ -89,24 +78,18 @@ def plan(
     unified-planning engines, key=value parameters. `timeout` is in seconds for the whole request
     (None or inf: no limit). Step names are the ontology's.
 
-    With `formulation="lifted"` (the default) the counted problem is planned; when it has no
-    plan, its plan cannot be bound, or counting does not apply, the faithful problem is planned
-    with the time left and its own default configuration (the message says why).
-    `strategy="per-kit"` plans a goal of independent kits one kit after the other; "whole" plans
-    the whole problem; "auto" (the default) plans per kit from `PER_KIT_FROM` kits on.
+    `formulation="lifted"` (the default) plans the counted problem, then (when it gives no plan
+    that binds) the faithful one with the time left and its own default configuration.
+    `strategy`: "per-kit" plans independent kits one after the other, "whole" the whole problem,
+    "auto" per kit from `PER_KIT_FROM` kits on. Every plan is validated before it is "solved",
+    by kitcomp's own validator (the default), unified-planning's, or both (`validator`).
 
-    Every plan is validated before it is "solved": by kitcomp's own validator (the default),
-    by unified-planning's, or by both (`validator`).
-
-    Raises PlanningError when the request cannot be planned as asked (an unknown planner,
-    configuration, formulation or strategy; a time limit that is no positive number; a problem
-    the planner does not support), PlannerUnavailable when the planner cannot run here (no
-    Java 17+); every planner outcome is a PlanResult.
+    PlanningError when the request cannot be planned as asked (an unknown planner, configuration,
+    formulation or strategy; a time limit that is no positive number; a problem the planner does
+    not support); PlannerUnavailable when the planner cannot run here (no Java 17+). Every
+    planner outcome is a PlanResult.
     """
-    if formulation not in FORMULATIONS:
-        raise PlanningError(f"unknown formulation {formulation!r}: faithful or lifted")
-    if strategy not in STRATEGIES:
-        raise PlanningError(f"unknown strategy {strategy!r}: {', '.join(STRATEGIES)}")
+    check_choices(formulation, strategy)
     chosen = refusals.validator_for_model(model, checking.validator_named(validator))
     request = _request(planner, configuration, timeout, chosen)
     request.engine.configure(configuration, formulation)  # a bad one is refused first

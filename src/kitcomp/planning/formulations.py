@@ -36,6 +36,14 @@ PER_KIT_FROM = 3
 BOUND = "bound to concrete parts and validated against the faithful problem"
 
 
+def check_choices(formulation: str, strategy: str) -> None:
+    """PlanningError for an unknown formulation or strategy."""
+    if formulation not in FORMULATIONS:
+        raise PlanningError(f"unknown formulation {formulation!r}: faithful or lifted")
+    if strategy not in STRATEGIES:
+        raise PlanningError(f"unknown strategy {strategy!r}: {', '.join(STRATEGIES)}")
+
+
 def faithful(request: Request, model: Compiled, config: Config) -> PlanResult:
     """The per-part problem: solve, validate."""
     found = reported(request.progress, "planning (faithful)", 1,

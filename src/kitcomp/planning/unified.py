@@ -298,7 +298,7 @@ class UnifiedEngine:
     def supports(self) -> frozenset[Feature]:
         kind = environment().factory.engine(self.engine).supported_kind()
         return frozenset(f for f, wanted in KINDS.items()
-                         if all(kind.has_feature(feature) for _, feature in wanted))
+                         if all(feature in kind.features for _, feature in wanted))
 
     def configure(self, text: str | None, formulation: Formulation) -> Config:
         params = parameters(self.name, text)
