@@ -115,3 +115,18 @@ def test_a_per_kit_fallback_is_summed_up_in_one_line(runner: CliRunner,
     (line,) = result.stderr.splitlines()
     assert line.startswith("kitcomp: solved: 1 steps, validated by kitcomp; per-kit: the "
                            "sub-problem of kit_2 (2 of 3) has no plan; whole: 1 step (enhsp")
+
+
+def test_plan_json_under_out_says_why_each_step_is_there(runner: CliRunner,
+                                                         tmp_path: Path) -> None:
+    """`plan -o OUT --json --explain-steps`: OUT/plan.json is the document printed, `why`
+    included, whether or not --json is given."""
+    for json_flag in (["--json"], []):
+        out = tmp_path / f"out{len(json_flag)}"
+        result = runner.invoke(main, ["plan", str(EXAMPLE), "-o", str(out), "--explain-steps",
+                                      *json_flag])
+        assert result.exit_code == 0, result.stderr
+        doc = json.loads((out / "plan.json").read_text(encoding="utf-8"))
+        assert [w["step"] for w in doc["why"]] == list(range(1, len(doc["plan"]) + 1))
+        if json_flag:
+            assert json.loads(result.stdout) == doc

@@ -33,6 +33,7 @@ if TYPE_CHECKING:
 
     from kitcomp.model.plan import PlanResult, PlanStep
     from kitcomp.model.problem import Compiled
+    from kitcomp.pddl.names import Names
     from kitcomp.planning.justify import Link
 
 
@@ -130,13 +131,21 @@ def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
         times = dict(result.times)
         times["compile"] = times.get("compile", 0.0) + compile_seconds
         result = replace(result, times=times)
-    written = _write_plan(out, result, model, formulation) if out and result.solved else []
     if domain_file is None:
         read = model
     why = _why(read, result) if explain_steps and read is not None else None
+    from kitcomp.planning.checking import pddl_steps
+
+    doc = result.to_json() | ({"why": why_json(*why)} if why else {})
+    pddl_names = _names(model)
+    if pddl_names is not None:
+        doc["pddl_plan"] = [s.to_json() for s in pddl_steps(result.steps, pddl_names)]
+    written = _write_plan(out, result, doc, model, formulation) if out and result.solved else []
     if as_json:
-        echo_json(result.to_json() | ({"why": why_json(*why)} if why else {}))
+        echo_json(doc)
     else:
+        for line in _renamed(result.steps, pddl_names):
+            click.echo(line)
         click.echo(result.text(), nl=False)
         for line in why_lines(*why) if why else ():
             click.echo(line)
@@ -149,6 +158,27 @@ def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
 #: What -o OUT may hold: the plan, then (for a cell) its PDDL and the lifted PDDL planned on.
 PLAN_FILES = ("plan.txt", "plan.json", "domain.pddl", "problem.pddl", "lifted-domain.pddl",
               "lifted-problem.pddl")
+
+
+def _names(model: Compiled | None) -> Names | None:
+    from kitcomp.pddl.names import Names
+
+    return Names(model) if model is not None else None
+
+
+def _renamed(steps: Sequence[PlanStep], names: Names | None) -> list[str]:
+    """A comment line before a printed plan whose names differ from the PDDL's: which names it
+    uses, and the PDDL's for those."""
+    if names is None:
+        return []
+    used = {a for s in steps for a in s.args}
+    renamed = [(o, p) for o, p in names.objects.renamed() if o in used]
+    renamed += [(o, p) for o, p in names.actions.renamed() if o in {s.action for s in steps}]
+    if not renamed:
+        return []
+    said = ", ".join(f"{o} is {p}" for o, p in renamed)
+    return [f"; the ontology's names; in the PDDL files (and -o OUT/plan.txt) {said}"]
+
 
 #: Options that shape compiling or planning a cell: --domain and --problem have no use for them.
 CELL_ONLY = ("formulation", "strategy", "explain_init", "trust")
@@ -197,9 +227,11 @@ def _plan_summary(result: PlanResult) -> str:
     return f"kitcomp: {head} ({result.planner}{config}; {timing})"
 
 
-def _write_plan(out: Path, result: Any, model: Any, formulation: str) -> list[Path]:
-    """plan.txt, plan.json and the PDDL, each streamed to its file as it is made; the files are
-    swapped in as one set."""
+def _write_plan(out: Path, result: PlanResult, doc: dict[str, Any], model: Compiled | None,
+                formulation: str) -> list[Path]:
+    """plan.txt (the PDDL's names, as the PDDL files beside it), plan.json (`doc`: the ontology's
+    names and the PDDL's, and `why` with --explain-steps) and the PDDL, each streamed to its
+    file as it is made; the files are swapped in as one set."""
     import contextlib
     import json
     from typing import TextIO
@@ -207,19 +239,25 @@ def _write_plan(out: Path, result: Any, model: Any, formulation: str) -> list[Pa
     from kitcomp.errors import PlanningError
     from kitcomp.fileio import Content, write_texts
     from kitcomp.pddl.emit import write_domain, write_problem
-    from kitcomp.pddl.names import Names
     from kitcomp.planning.lifted import abstraction
 
     def plan_json(f: TextIO) -> None:
-        json.dump(result.to_json(), f, indent=2)
+        json.dump(doc, f, indent=2)
         f.write("\n")
 
-    def pddl(compiled: Any, prefix: str) -> dict[str, Content]:
+    from kitcomp.pddl.names import Names
+    from kitcomp.planning.checking import pddl_steps
+
+    def plan_txt(f: TextIO) -> None:
+        steps = result.steps if model is None else pddl_steps(result.steps, Names(model))
+        replace(result, steps=tuple(steps)).write_text(f)
+
+    def pddl(compiled: Compiled, prefix: str) -> dict[str, Content]:
         names = Names(compiled)
         return {f"{prefix}domain.pddl": lambda f: write_domain(compiled.domain, f, names),
                 f"{prefix}problem.pddl": lambda f: write_problem(compiled.problem, f, names)}
 
-    files: dict[str, Content] = {"plan.txt": result.write_text, "plan.json": plan_json}
+    files: dict[str, Content] = {"plan.txt": plan_txt, "plan.json": plan_json}
     if model is not None:
         files.update(pddl(model, ""))
         # no lifted files when counting does not apply: the faithful problem was planned

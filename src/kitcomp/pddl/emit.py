@@ -26,7 +26,7 @@ from kitcomp.model import (
     NumericEffect,
     Problem,
 )
-from kitcomp.pddl.names import NameMap, Names
+from kitcomp.pddl.names import NameMap, Names, safe
 
 OBJECTS_PER_LINE = 8
 
@@ -38,7 +38,7 @@ def _number(value: float) -> str:
 def _vars(types: Iterable[str]) -> list[str]:
     """Variable names for a declaration: the type name in lower case, numbered when repeated."""
     types = list(types)
-    base = [t.lower() for t in types]
+    base = [safe(t).lower() for t in types]
     repeated = {b for b in base if base.count(b) > 1}
     count: dict[str, int] = defaultdict(int)
     names = []
@@ -56,7 +56,7 @@ class _Writer:
         self.variables = variables
 
     def arg(self, name: str) -> str:
-        return f"?{name}" if self.variables else self.names.objects.pddl(name)
+        return f"?{safe(name)}" if self.variables else self.names.objects.pddl(name)
 
     def atom(self, atom: Atom) -> str:
         parts = [self.names.predicates.pddl(atom.predicate), *map(self.arg, atom.args)]
@@ -137,12 +137,12 @@ def requirements(domain: Domain) -> str:
 
 
 def _signature(params: Iterable[tuple[str, str]], types: NameMap) -> str:
-    return " ".join(f"?{n} - {types.pddl(t)}" for n, t in params)
+    return " ".join(f"?{safe(n)} - {types.pddl(t)}" for n, t in params)
 
 
 def write_domain(domain: Domain, out: TextIO, names: Names) -> None:
     """Write the PDDL domain of `domain` to `out`."""
-    out.write(f"(define (domain {domain.name})\n")
+    out.write(f"(define (domain {names.domain})\n")
     out.write(f"  (:requirements {requirements(domain)})\n")
     write_types(out, domain.types, names.types)
     out.write("  (:predicates\n")
@@ -184,8 +184,8 @@ def _write_action(out: TextIO, action: Action, names: Names) -> None:
 def write_problem(problem: Problem, out: TextIO, names: Names) -> None:
     """Write the PDDL problem of `problem` to `out`."""
     w = _Writer(names, variables=False)
-    out.write(f"(define (problem {problem.name})\n")
-    out.write(f"  (:domain {problem.domain_name})\n")
+    out.write(f"(define (problem {names.problem})\n")
+    out.write(f"  (:domain {names.problem_domain})\n")
     out.write("  (:objects\n")
     by_type: defaultdict[str, list[str]] = defaultdict(list)
     for o in problem.objects:

@@ -30,7 +30,7 @@ from kitcomp.model import (
     NumericEffect,
     PlanStep,
 )
-from kitcomp.pddl.names import Names
+from kitcomp.pddl.names import Names, safe
 from kitcomp.planning.engine import Config, Feature, Formulation, Task, Verdict
 
 
@@ -110,9 +110,12 @@ class _Builder:
     def action(self, action: Action) -> Any:
         from unified_planning.model import InstantaneousAction
 
-        params = OrderedDict((p.name, self.types[p.type]) for p in action.parameters)
+        params = OrderedDict((safe(p.name), self.types[p.type]) for p in action.parameters)
         up = InstantaneousAction(self.names.actions.pddl(action.name), params, self.env)
-        arg = up.parameter
+
+        def arg(name: str) -> Any:
+            return up.parameter(safe(name))
+
         for c in action.precondition:
             up.add_precondition(self.condition(c, arg))
         for e in action.effect:
@@ -164,7 +167,7 @@ def build_problem(compiled: Compiled, names: Names | None = None) -> Any:
     """The unified-planning Problem of a compiled model (PDDL names, as `compile` writes them)."""
     names = names or Names(compiled)
     problem = compiled.problem
-    up, b, objects = _schema(compiled.domain, problem.objects, names, problem.name)
+    up, b, objects = _schema(compiled.domain, problem.objects, names, names.problem)
     arg = objects.__getitem__
     for atom in problem.init:
         up.set_initial_value(b.fluents[atom.predicate](*(arg(a) for a in atom.args)), True)
