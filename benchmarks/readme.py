@@ -14,7 +14,7 @@ RESULTS = ROOT / "benchmarks" / "results"
 README = ROOT / "README.md"
 START, END = "<!-- benchmarks: start -->", "<!-- benchmarks: end -->"
 #: Results files in the order the README shows them.
-ORDER = ("plan", "scale", "reasons", "perception", "compile", "relations", "twin")
+ORDER = ("plan", "startup", "scale", "reasons", "perception", "compile", "relations", "twin")
 
 
 def _part(path: Path) -> str:

@@ -215,3 +215,48 @@ def _tiny(tmp_path: Path, precondition: str) -> tuple[Path, Path]:
   (:objects b1 - box) (:init) (:goal (and (at b1) (done))))
 """, encoding="utf-8")
     return domain, problem
+
+
+# ------------------------------------------------------------------------------- start-up
+
+
+def _children() -> list[int]:
+    """The processes this one started that still run (Linux /proc)."""
+    found: list[int] = []
+    for task in Path("/proc/self/task").glob("*/children"):
+        found += [int(p) for p in task.read_text().split()]
+    return found
+
+
+@needs_java
+@pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="needs Linux /proc")
+@pytest.mark.parametrize("formulation", ["lifted", "faithful"])
+def test_a_planner_started_early_is_used_or_killed(a2b2c1: Compiled,
+                                                   formulation: Formulation) -> None:
+    """ENHSP started for the lifted problem plans it; a request it does not fit (the faithful
+    problem, other flags) is planned by a new process, and the early one is killed."""
+    from kitcomp.planning import starting
+
+    before = set(_children())
+    with starting("enhsp", None, "lifted"):
+        assert len(set(_children()) - before) == 1  # the JVM, waiting for its problem
+        result = plan(a2b2c1, formulation=formulation)
+        assert result.status == "solved", result.message
+    assert set(_children()) <= before
+    with starting("no-such-planner"), starting("enhsp", "-h blah"):
+        assert set(_children()) <= before  # nothing started for a request that cannot be
+
+
+@needs_java
+def test_enhsp_classes_are_loaded_from_an_archive_made_once(
+        a2b2c1: Compiled, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("KITCOMP_CACHE", str(tmp_path / "cache"))
+    assert plan(a2b2c1).status == "solved"
+    (archive,) = (tmp_path / "cache").glob("classes-enhsp-*.jsa")
+    made = archive.stat().st_mtime_ns
+    assert plan(a2b2c1).status == "solved"
+    assert archive.stat().st_mtime_ns == made and len(list((tmp_path / "cache").iterdir())) == 1
+    monkeypatch.setenv("KITCOMP_CACHE", "off")
+    monkeypatch.setenv("HOME", str(tmp_path / "home"))
+    assert plan(a2b2c1).status == "solved"
+    assert not (tmp_path / "home").exists()

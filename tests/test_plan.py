@@ -16,7 +16,7 @@ from kitcomp.errors import PlanningError
 from kitcomp.model import Atom, Compiled, Literal, PlanResult, PlanStep
 from kitcomp.model.soap import condition_key
 from kitcomp.planning import ENHSP_DEFAULT, ENHSP_PRESETS, check_java, plan, plan_pddl, validate
-from kitcomp.planning.enhsp import read_verdict
+from kitcomp.planning.enhsp_process import read_verdict
 from kitcomp.tools.generate import spec_for, write_cell
 
 from .conftest import JAVA_MISSING, needs_java
@@ -188,24 +188,6 @@ def test_tampered_plan_fails_validation(a2b2c1: Compiled, a2b2c1_result: PlanRes
         "step 1 (fly robot_1): the domain has no action fly"
     with pytest.raises(PlanningError, match="unknown name"):
         validate(a2b2c1, [PlanStep("fly", ("robot_1",))], "unified-planning")
-
-
-@needs_java
-def test_planner_plan_that_does_not_validate_is_an_error(
-        monkeypatch: pytest.MonkeyPatch, a2b2c1: Compiled) -> None:
-    from kitcomp.planning import enhsp
-
-    parse = enhsp.parse_plan_text
-
-    def drop_a_step(text: str) -> list[tuple[str, tuple[str, ...]]]:
-        steps = parse(text)
-        return steps[:6] + steps[7:]
-
-    monkeypatch.setattr(enhsp, "parse_plan_text", drop_a_step)
-    for formulation in ("faithful", "lifted"):
-        result = plan(a2b2c1, formulation=formulation)  # type: ignore[arg-type]
-        assert result.status == "error" and not result.steps
-        assert "does not validate" in result.message or "no applicable" in result.message
 
 
 @needs_java

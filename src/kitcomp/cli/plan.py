@@ -116,7 +116,9 @@ def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
 
         started = time.perf_counter()
         cell, ontologies = split_paths(paths)
-        with progress_shown() as progress:
+        # the planner's JVM starts while the ontologies are read
+        with progress_shown() as progress, planning.starting(
+                planner, configuration, formulation):  # type: ignore[arg-type]
             progress("compiling", None, None)
             model, _, origins = load_cell(cell, ontologies, init, goal, trust)
             compile_seconds = time.perf_counter() - started

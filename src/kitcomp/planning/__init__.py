@@ -20,9 +20,11 @@ from __future__ import annotations
 import os
 import time
 from collections.abc import Sequence
+from contextlib import AbstractContextManager, nullcontext
 from dataclasses import replace
 from pathlib import Path
 
+from kitcomp.errors import KitcompError
 from kitcomp.model import Compiled, PlanResult, PlanStep, Status
 from kitcomp.planning import checking, refusals, registry
 from kitcomp.planning.checking import DEFAULT_VALIDATOR, VALIDATORS, Validator
@@ -34,19 +36,26 @@ from kitcomp.planning.formulations import PER_KIT_FROM, Strategy, check_choices,
 from kitcomp.planning.java import check_java
 from kitcomp.planning.reasons import explained, proven_unsolvable
 from kitcomp.planning.registry import planners
+from kitcomp.planning.unified import oneshot_planners
 from kitcomp.planning.validate import ReadBack
 from kitcomp.progress import Progress, silent
 
 __all__ = ["DEFAULT_VALIDATOR", "ENHSP_DEFAULT", "ENHSP_LIFTED_DEFAULT", "ENHSP_PRESETS",
            "PER_KIT_FROM", "VALIDATORS", "PlanResult", "PlanStep", "Status", "Validator",
-           "check_java", "oneshot_planners", "plan", "plan_pddl", "planners", "validate"]
+           "check_java", "oneshot_planners", "plan", "plan_pddl", "planners", "starting",
+           "validate"]
 
 
-def oneshot_planners() -> list[str]:
-    """Names of the installed unified-planning oneshot engines (each is planner `up:NAME`)."""
-    from kitcomp.planning.unified import oneshot_planners as installed
-
-    return installed()
+def starting(planner: str = "enhsp", configuration: str | None = None,
+             formulation: Formulation = "lifted") -> AbstractContextManager[None]:
+    """A block in which the planner's process is already starting (ENHSP's JVM, for a small
+    problem), for the first `plan()` inside it: the start-up overlaps the caller's work, such
+    as reading the ontologies. Nothing is started for a request that cannot be made."""
+    try:
+        engine = registry.engine(planner)
+        return engine.starting(engine.configure(configuration, formulation))
+    except KitcompError:
+        return nullcontext()
 
 
 def _request(planner: str, configuration: str | None, timeout: float | None,

@@ -14,6 +14,7 @@ kitcomp.planning.flow; an engine only plans.
 from __future__ import annotations
 
 import itertools
+from contextlib import AbstractContextManager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal, Protocol
@@ -155,6 +156,10 @@ class Engine(Protocol):
     def configure(self, text: str | None, formulation: Formulation) -> Config:
         """The configuration `text` checked (PlanningError naming what is wrong), or the
         engine's default for the formulation when None."""
+
+    def starting(self, config: Config) -> AbstractContextManager[None]:
+        """A block in which the engine's process may already be starting for the first task it
+        solves with `config` (ENHSP's JVM), so its start-up overlaps the caller's work."""
 
     def solve(self, task: Task, config: Config, timeout: float | None) -> Verdict:
         """Plan `task` within `timeout` seconds (None: no limit). Every outcome is a Verdict:

@@ -20,22 +20,15 @@ name or value it does not know. The presets were chosen on measurements (docs/pl
 
 from __future__ import annotations
 
-import importlib.util
-import os
-import re
-import signal
-import subprocess
-import tempfile
-import time
+import contextlib
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from kitcomp.errors import PlannerUnavailable, PlanningError
-from kitcomp.model import PlanStep, Status
-from kitcomp.pddl.plans import parse_plan_text
+from kitcomp.errors import PlanningError
 from kitcomp.planning.engine import ALL_FEATURES, Config, Feature, Formulation, Task, Verdict
-from kitcomp.planning.java import JAVA_INSTALL_HINT, check_java, jvm_options
+from kitcomp.planning.enhsp_process import first_run, jar, run, started_early
+from kitcomp.planning.java import check_java
 
 # ENHSP's preconfigured planners (`-planner NAME`). An unknown name makes ENHSP warn and fall back
 # to gbfs/hadd, so kitcomp refuses it instead. (There is no `sat-hmax`.)
@@ -66,9 +59,6 @@ INCOMPLETE_PRESETS = frozenset({"sat-hmrph", "sat-hmrphj"})
 #: enhsp-opt's fixed configuration.
 OPTIMAL = "-s WAStar -h hrmax"
 
-UNSOLVABLE_LINE = "Problem unsolvable"
-AIBR_UNSOLVABLE_LINE = "Problem Detected as Unsolvable by AIBR during preprocessing"
-PREPROCESSING_UNSOLVABLE_LINE = "Unsolvable Problem"
 
 
 # --------------------------------------------------------------------------------------- flags
@@ -208,121 +198,9 @@ def configure(text: str | None, default: str = ENHSP_DEFAULT) -> Config:
 COMPLETE_CONFIG = configure(ENHSP_COMPLETE)
 
 
-def jar() -> Path:
-    """ENHSP's jar, as the up-enhsp distribution installs it."""
-    spec = importlib.util.find_spec("up_enhsp")
-    folders = list(spec.submodule_search_locations or []) if spec is not None else []
-    for folder in folders:
-        candidate = Path(folder) / "ENHSP" / "enhsp.jar"
-        if candidate.is_file():
-            return candidate
-    raise PlannerUnavailable("ENHSP's jar is not installed (the up-enhsp package provides it):"
-                             " pip install up-enhsp")
-
-
-# ----------------------------------------------------------------------------------- verdicts
-
-
-@dataclass(frozen=True)
-class Run:
-    """One ENHSP process: the status read from it, its plan, a message and, for "unsolvable",
-    what proved it: "search" (exhausted) or "preprocessing" (a relaxation)."""
-
-    status: Status
-    steps: tuple[PlanStep, ...]
-    message: str
-    seconds: float
-    proof: str = ""
-
-
-def last_error_line(err: str, out: str) -> str:
-    """The line of a planner's output that best says what went wrong."""
-    err_lines = [ln.strip() for ln in err.splitlines() if ln.strip()]
-    err_lines = [ln for ln in err_lines if not ln.startswith("Picked up ")]
-    for line in reversed(err_lines):
-        if re.search(r"(Exception|Error|error|rror:)", line) and not line.startswith("at "):
-            return line
-    if err_lines:
-        return err_lines[-1]
-    out_lines = [ln.strip() for ln in out.splitlines() if ln.strip()]
-    for line in reversed(out_lines):
-        if re.search(r"(Exception|Error|rror|failed|Failed)", line):
-            return line
-    return out_lines[-1] if out_lines else "no output"
-
-
-def read_verdict(exited_normally: bool, out: str, err: str, seconds: float) -> Run:
-    """Read ENHSP's output when it wrote no plan: unsolvable only when ENHSP says so."""
-    lines = {ln.strip() for ln in out.splitlines()}
-    crashed = not exited_normally or any(
-        marker in err for marker in ("SEVERE", "Exception", "Error:"))
-    if not crashed and UNSOLVABLE_LINE in lines:
-        return Run("unsolvable", (), f"ENHSP: {UNSOLVABLE_LINE}", seconds, "search")
-    if not crashed and AIBR_UNSOLVABLE_LINE in lines and PREPROCESSING_UNSOLVABLE_LINE in lines:
-        return Run("unsolvable", (), f"ENHSP: {AIBR_UNSOLVABLE_LINE}", seconds, "preprocessing")
-    return Run("error", (), f"ENHSP: {last_error_line(err, out)}", seconds)
-
-
-def killed(returncode: int) -> str:
-    """`killed by SIGKILL` for a process's negative return code."""
-    try:
-        return f"killed by {signal.Signals(-returncode).name}"
-    except ValueError:
-        return f"killed by signal {-returncode}"
-
-
-def steps_of(text: str) -> tuple[PlanStep, ...]:
-    """A planner's plan file as steps (ValueError naming a line that is no step)."""
-    return tuple(PlanStep(action, args) for action, args in parse_plan_text(text))
-
-
-# --------------------------------------------------------------------------------------- runs
-
-
-def run(domain: Path, problem: Path, flags: tuple[str, ...], timeout: float | None) -> Run:
-    """One ENHSP process on PDDL files."""
-    java = check_java()
-    started = time.perf_counter()
-    with tempfile.TemporaryDirectory(prefix="kitcomp-enhsp-") as tmp:
-        plan_file = Path(tmp) / "plan.txt"
-        cmd = [java, *jvm_options(problem), "-jar", str(jar()), "-o", str(domain),
-               "-f", str(problem), "-sp", str(plan_file), "-npm", *flags]
-        try:
-            proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                    text=True, errors="replace", start_new_session=True)
-        except OSError as e:
-            raise PlannerUnavailable(f"cannot run ENHSP: {e}; {JAVA_INSTALL_HINT}") from e
-        try:
-            out, err = proc.communicate(timeout=timeout)
-        except subprocess.TimeoutExpired:
-            kill(proc)
-            return Run("timeout", (), f"no plan within {timeout:g} s",
-                       time.perf_counter() - started)
-        seconds = time.perf_counter() - started
-        if proc.returncode < 0:
-            return Run("error", (), f"ENHSP was {killed(proc.returncode)}: "
-                       f"{last_error_line(err, out)}", seconds)
-        if proc.returncode == 0 and plan_file.is_file():
-            try:
-                steps = steps_of(plan_file.read_text(encoding="utf-8-sig", errors="replace"))
-            except ValueError as e:
-                return Run("error", (), f"ENHSP's plan cannot be read: {e}", seconds)
-            return Run("solved", steps, "", seconds)
-        return read_verdict(proc.returncode == 0, out, err, seconds)
-
-
-def kill(proc: subprocess.Popen[str]) -> None:
-    """Kill a planner and everything it started; reap it."""
-    try:
-        os.killpg(proc.pid, signal.SIGKILL)
-    except OSError:
-        proc.kill()
-    proc.communicate()
-
-
 def solve_files(domain: Path, problem: Path, config: Config, timeout: float | None) -> Verdict:
     """Run ENHSP; confirm a pruned search's "unsolvable" with a complete one."""
-    first = run(domain, problem, config.args, timeout)
+    first = first_run(domain, problem, config.args, timeout)
     if first.status != "unsolvable" or first.proof != "search" or config.complete:
         return Verdict(first.status, first.steps, first.message, first.seconds, config.label)
     left = None if timeout is None else timeout - first.seconds
@@ -351,6 +229,9 @@ class Enhsp:
     def check(self) -> None:
         check_java()
         jar()
+
+    def starting(self, config: Config) -> contextlib.AbstractContextManager[None]:
+        return started_early(config)
 
     def configure(self, text: str | None, formulation: Formulation) -> Config:
         if self.fixed is None:

@@ -3,15 +3,23 @@
 The version is read from the `release` file of the Java installation the `java` on the PATH
 belongs to (every JDK and JRE since Java 9 has one), so knowing it costs no JVM start; only
 where there is no such file is `java -version` run.
+
+A planner's classes are loaded from a class-data archive (the JVM's application class-data
+sharing) made by the first run for a Java, a jar and a set of options and kept in kitcomp's
+cache folder: ENHSP then starts in about 0.1 s less (docs/planning.md). `KITCOMP_CACHE` names
+another folder, or `off` for none; without a writable folder nothing is kept.
 """
 
 from __future__ import annotations
 
+import contextlib
 import functools
+import hashlib
 import os
 import re
 import shutil
 import subprocess
+from dataclasses import dataclass
 from pathlib import Path
 
 from kitcomp.errors import PlannerUnavailable
@@ -87,3 +95,70 @@ def jvm_options(problem: Path) -> tuple[str, ...]:
     except OSError:
         small = False
     return (*JVM_OPTIONS, *QUICK_JVM_OPTIONS) if small else JVM_OPTIONS
+
+
+# ---------------------------------------------------------------------------- class archives
+
+
+def cache_folder() -> Path | None:
+    """kitcomp's cache folder (KITCOMP_CACHE, else the user's cache folder), or None: off."""
+    chosen = os.environ.get("KITCOMP_CACHE")
+    if chosen == "off":
+        return None
+    if chosen:
+        return Path(chosen)
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base, "kitcomp")
+
+
+@dataclass(frozen=True)
+class ClassArchive:
+    """The JVM options that use a class-data archive (`use`), or that make one as the JVM exits
+    (`make`: the file it is written to, moved into place by `keep`)."""
+
+    options: tuple[str, ...]
+    made: Path | None = None
+    final: Path | None = None
+
+    def keep(self, exited: bool) -> None:
+        """After the run: the archive made moved into place; when the JVM `exited` (was not
+        killed) and made none, a note that none can be made, so no later run tries again."""
+        if self.made is None or self.final is None:
+            return
+        try:
+            if self.made.is_file() and self.made.stat().st_size > 0:
+                os.replace(self.made, self.final)
+            elif exited:
+                self.final.with_suffix(".none").touch()
+        except OSError:
+            pass
+        finally:
+            with contextlib.suppress(OSError):
+                self.made.unlink(missing_ok=True)
+
+
+def class_archive(java: str, jar: Path, options: tuple[str, ...]) -> ClassArchive:
+    """How a run of `jar` with `options` uses or makes its class-data archive."""
+    folder = cache_folder()
+    if folder is None:
+        return ClassArchive(())
+    try:
+        stat, real = jar.stat(), os.path.realpath(java)
+        release = Path(real).parent.parent / "release"
+        java_id = release.read_bytes() if release.is_file() else real.encode()
+    except OSError:
+        return ClassArchive(())
+    key = hashlib.sha256(repr((real, java_id, str(jar), stat.st_size, stat.st_mtime_ns,
+                               options)).encode()).hexdigest()[:20]
+    final = folder / f"classes-{jar.stem}-{key}.jsa"
+    quiet = ("-Xlog:cds=off", "-Xlog:cds+dynamic=off")
+    if final.is_file():
+        return ClassArchive((f"-XX:SharedArchiveFile={final}", *quiet))
+    if final.with_suffix(".none").exists():
+        return ClassArchive(())
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return ClassArchive(())
+    made = folder / f"{final.stem}.{os.getpid()}.tmp"
+    return ClassArchive((f"-XX:ArchiveClassesAtExit={made}", *quiet), made, final)

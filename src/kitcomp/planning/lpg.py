@@ -15,8 +15,8 @@ can be repeated), `-restarts N`, `-repeats N`, `-search_steps N`, `-noise X`, `-
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
-import subprocess
 import sys
 import tempfile
 import time
@@ -24,7 +24,7 @@ from pathlib import Path
 
 from kitcomp.errors import PlannerUnavailable, PlanningError
 from kitcomp.planning.engine import Config, Feature, Formulation, Task, Verdict
-from kitcomp.planning.enhsp import kill, killed, last_error_line, steps_of
+from kitcomp.planning.processes import killed, last_error_line, launch, steps_of, wait
 
 #: Flags kitcomp passes on, and whether each takes a number.
 FLAGS = {"-n": True, "-speed": False, "-quality": False, "-seed": True, "-restarts": True,
@@ -94,6 +94,9 @@ class Lpg:
     def check(self) -> None:
         binary()
 
+    def starting(self, config: Config) -> contextlib.AbstractContextManager[None]:
+        return contextlib.nullcontext()
+
     def configure(self, text: str | None, formulation: Formulation) -> Config:
         return configure(text)
 
@@ -112,27 +115,17 @@ def run(domain: Path, problem: Path, config: Config, timeout: float | None) -> V
         plan_file = Path(tmp) / "plan.txt"
         cmd = [str(binary()), "-o", str(domain), "-f", str(problem), "-out", str(plan_file),
                "-cputime", str(cpu), *config.args]
-        proc = subprocess.Popen(cmd, cwd=tmp, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                text=True, errors="replace", start_new_session=True)
+        ended = wait(launch(cmd, cwd=tmp), plan_file, timeout, started)
+    label, seconds = config.label, ended.seconds
+    if ended.code is None or (ended.plan is None and timeout is not None and
+                              seconds + 1 >= cpu):
+        return Verdict("timeout", (), f"no plan within {timeout:g} s", seconds, label)
+    if ended.code < 0:
+        return Verdict("error", (), f"LPG was {killed(ended.code)}", seconds, label)
+    if ended.plan is not None:
         try:
-            out, err = proc.communicate(timeout=timeout)
-        except subprocess.TimeoutExpired:
-            kill(proc)
-            return Verdict("timeout", (), f"no plan within {timeout:g} s",
-                           time.perf_counter() - started, config.label)
-        seconds = time.perf_counter() - started
-        if proc.returncode < 0:
-            return Verdict("error", (), f"LPG was {killed(proc.returncode)}", seconds,
-                           config.label)
-        if proc.returncode == 0 and plan_file.is_file():
-            try:
-                steps = steps_of(plan_file.read_text(encoding="utf-8", errors="replace"))
-            except ValueError as e:
-                return Verdict("error", (), f"LPG's plan cannot be read: {e}", seconds,
-                               config.label)
-            return Verdict("solved", steps, "", seconds, config.label)
-        if cpu <= seconds + 1 and timeout is not None:
-            return Verdict("timeout", (), f"no plan within {timeout:g} s", seconds,
-                           config.label)
-        return Verdict("error", (), f"LPG found no plan (its local search proves nothing): "
-                       f"{last_error_line(err, out)}", seconds, config.label)
+            return Verdict("solved", steps_of(ended.plan), "", seconds, label)
+        except ValueError as e:
+            return Verdict("error", (), f"LPG's plan cannot be read: {e}", seconds, label)
+    return Verdict("error", (), "LPG found no plan (its local search proves nothing): "
+                   f"{last_error_line(ended.err, ended.out)}", seconds, label)

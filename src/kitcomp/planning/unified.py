@@ -298,6 +298,9 @@ class UnifiedEngine:
             raise PlanningError(f"no unified-planning oneshot planner named {self.engine!r}; "
                                 f"installed: {', '.join(available) or 'none'}")
 
+    def starting(self, config: Config) -> contextlib.AbstractContextManager[None]:
+        return contextlib.nullcontext()
+
     def supports(self) -> frozenset[Feature]:
         kind = environment().factory.engine(self.engine).supported_kind()
         return frozenset(f for f, wanted in KINDS.items()
