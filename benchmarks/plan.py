@@ -24,7 +24,7 @@ import tempfile
 from pathlib import Path
 
 from benchmarks.nist_formulation import domain_file, problem_text
-from benchmarks.proc import Run, median, run
+from benchmarks.proc import Run, median, run, write_results
 from kitcomp.tools.generate import spec_for, write_cell
 
 RESULTS = Path(__file__).resolve().parent / "results"
@@ -143,9 +143,7 @@ def main(argv: list[str] | None = None) -> None:
         *rows,
         "",
     ]
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text("\n".join(lines), encoding="utf-8")
-    print(f"\nwritten to {args.out}", file=sys.stderr)
+    write_results(args.out, lines)
 
 
 if __name__ == "__main__":

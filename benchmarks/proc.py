@@ -113,3 +113,10 @@ def _run(cmd: list[str], timeout: float) -> Run:
 def median(values: list[float]) -> float:
     """The median."""
     return statistics.median(values)
+
+
+def write_results(path: Path, lines: list[str]) -> None:
+    """A results table (markdown lines) written to `path`, and said so on stderr."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("\n".join(lines), encoding="utf-8")
+    print(f"\nwritten to {path}", file=sys.stderr)

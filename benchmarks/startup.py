@@ -25,7 +25,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from benchmarks.proc import median, run
+from benchmarks.proc import median, run, write_results
 from kitcomp.tools.generate import spec_for, write_cell
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -149,9 +149,7 @@ def main(argv: list[str] | None = None) -> None:
         *replan_rows,
         "",
     ]
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text("\n".join(lines), encoding="utf-8")
-    print(f"\nwritten to {args.out}", file=sys.stderr)
+    write_results(args.out, lines)
 
 
 if __name__ == "__main__":

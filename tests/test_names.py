@@ -5,7 +5,6 @@ output says so, and plan.txt beside the PDDL uses the PDDL's."""
 from __future__ import annotations
 
 import json
-import shutil
 from pathlib import Path
 
 import pytest
@@ -16,7 +15,7 @@ from kitcomp.pddl.names import RESERVED, NameMap, Names
 from kitcomp.planning import unified
 from kitcomp.planning.validate import check_pddl
 
-from .conftest import EXAMPLE, ONTOLOGIES, needs_java
+from .conftest import EXAMPLE, needs_java
 from .refusals import invoke
 
 #: Parts renamed to names a planner or unified-planning refuses as they are: every part A and B,
@@ -50,20 +49,16 @@ def test_the_problem_and_domain_names_are_safe_too() -> None:
 
 
 @pytest.fixture
-def odd_cell(tmp_path: Path) -> Path:
+def odd_cell(example_copy: Path) -> Path:
     """a2b2c1 with parts named as RENAMES says."""
-    cell = tmp_path / "odd"
-    shutil.copytree(EXAMPLE, cell)
-    for name in ("kitting.owl", "soap.owl"):
-        shutil.copy(ONTOLOGIES / name, tmp_path / name)
     for file in ("init.owl", "goal.owl"):
-        text = (cell / file).read_text(encoding="utf-8")
+        text = (example_copy / file).read_text(encoding="utf-8")
         for old, new in RENAMES.items():
             text = text.replace(f'cell:{old}"', f'cell:{new}"')
-        (cell / file).write_text(text, encoding="utf-8")
-    model = kitcomp.load(cell)
+        (example_copy / file).write_text(text, encoding="utf-8")
+    model = kitcomp.load(example_copy)
     assert set(RENAMES.values()) <= {o.name for o in model.problem.objects}
-    return cell
+    return example_copy
 
 
 @needs_java
