@@ -127,7 +127,7 @@ class Early:
 
     def __init__(self, flags: tuple[str, ...]) -> None:
         java = check_java()
-        self.flags, self.used = flags, False
+        self.flags, self.used, self.stopped = flags, False, False
         self.tmp = tempfile.mkdtemp(prefix="kitcomp-enhsp-")
         self.plan_file = Path(self.tmp) / "plan.txt"
         options = (*JVM_OPTIONS, *QUICK_JVM_OPTIONS)
@@ -147,7 +147,8 @@ class Early:
 
     def fits(self, flags: tuple[str, ...], problem: Path) -> bool:
         """Whether this process can plan `problem` with `flags` (once)."""
-        return not self.used and flags == self.flags and self.proc.poll() is None and \
+        return not self.used and not self.stopped and flags == self.flags and \
+            self.proc.poll() is None and \
             jvm_options(problem) == (*JVM_OPTIONS, *QUICK_JVM_OPTIONS)
 
     def run(self, domain: Path, problem: Path, timeout: float | None) -> Run:
@@ -168,7 +169,10 @@ class Early:
         return _verdict(ended, timeout)
 
     def stop(self) -> None:
-        """Kill the process if it still runs; remove what it left."""
+        """Kill the process if it still runs; remove what it left (once)."""
+        if self.stopped:
+            return
+        self.stopped = True
         for fd in self.writes:
             with contextlib.suppress(OSError):
                 os.close(fd)
@@ -211,4 +215,6 @@ def first_run(domain: Path, problem: Path, flags: tuple[str, ...],
     early = _EARLY.get()
     if early is not None and early.fits(flags, problem):
         return early.run(domain, problem, timeout)
+    if early is not None:  # it fits no run of this request: it holds memory for nothing
+        early.stop()
     return run(domain, problem, flags, timeout)
