@@ -255,7 +255,8 @@ def test_enhsp_classes_are_loaded_from_an_archive_made_once(
     (archive,) = (tmp_path / "cache").glob("classes-enhsp-*.jsa")
     made = archive.stat().st_mtime_ns
     assert plan(a2b2c1).status == "solved"
-    assert archive.stat().st_mtime_ns == made and len(list((tmp_path / "cache").iterdir())) == 1
+    assert archive.stat().st_mtime_ns == made
+    assert len(list((tmp_path / "cache").glob("classes-*"))) == 1
     monkeypatch.setenv("KITCOMP_CACHE", "off")
     monkeypatch.setenv("HOME", str(tmp_path / "home"))
     assert plan(a2b2c1).status == "solved"

@@ -1,7 +1,9 @@
-"""Where the shipped ontologies and schemas are: in the installed package, or in the source tree."""
+"""Where the shipped ontologies and schemas are (in the installed package, or in the source
+tree), and kitcomp's cache folder."""
 
 from __future__ import annotations
 
+import os
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -40,3 +42,15 @@ def optional_import(module: str, extra: str, feature: str) -> Any:
     except ImportError:
         raise MissingExtra(f"{feature} needs {module.split('.')[0]}, which is not installed: "
                            f"pip install 'kitcomp[{extra}]'") from None
+
+
+def cache_folder() -> Path | None:
+    """Where kitcomp keeps what it can make again (a planner's class archive, a parser's grammar
+    tables): KITCOMP_CACHE, else the user's cache folder; None when KITCOMP_CACHE is `off`."""
+    chosen = os.environ.get("KITCOMP_CACHE")
+    if chosen == "off":
+        return None
+    if chosen:
+        return Path(chosen)
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base, "kitcomp")

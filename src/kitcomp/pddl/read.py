@@ -18,8 +18,12 @@ against what its domain declares (kitcomp.pddl.declared): an error names the lin
 
 from __future__ import annotations
 
+import hashlib
+import os
 import re
+import threading
 from collections.abc import Iterator
+from pathlib import Path
 from typing import Any
 
 from kitcomp.errors import LoadError
@@ -44,6 +48,7 @@ from kitcomp.model import (
 )
 from kitcomp.model.soap import condition_key, effect_key
 from kitcomp.pddl.declared import check_domain, check_problem
+from kitcomp.resources import cache_folder
 
 OBJECT = "object"
 #: Words that are PDDL keywords right after an opening parenthesis.
@@ -106,15 +111,56 @@ def read_pddl(domain_text: str, problem_text: str, *, domain_where: str = "domai
               problem_where: str = "problem.pddl") -> Compiled:
     """The model of a PDDL domain and problem; LoadError (file, line, what) when they cannot be
     read or use a construct outside the subset."""
-    from pddl.parser.domain import DomainParser
-    from pddl.parser.problem import ProblemParser
-
     domain_text, problem_text = normal_case(domain_text), normal_case(problem_text)
-    domain = _domain(_parse(DomainParser(), domain_text, domain_where), domain_text,
+    domain = _domain(_parse(_parser("domain"), domain_text, domain_where), domain_text,
                      domain_where)
-    problem = _problem(_parse(ProblemParser(), problem_text, problem_where), domain,
+    problem = _problem(_parse(_parser("problem"), problem_text, problem_where), domain,
                        problem_text, problem_where)
     return Compiled(domain, problem)
+
+
+def _parser(start: str) -> Any:
+    """The `pddl` package's parser of a domain or a problem (its grammar, LALR, with a new
+    transformer of its own), as its `parse` method. The grammar's analysis, a tenth of a second
+    to make, is kept in kitcomp's cache folder and read back in milliseconds."""
+    from lark import Lark
+    from pddl.parser import GRAMMAR_FILE, PARSERS_DIRECTORY
+    from pddl.parser.domain import DomainTransformer
+    from pddl.parser.problem import ProblemTransformer
+
+    grammar = GRAMMAR_FILE.read_text(encoding="utf-8")
+    transformer = DomainTransformer() if start == "domain" else ProblemTransformer()
+    options: dict[str, Any] = {"parser": "lalr", "import_paths": [PARSERS_DIRECTORY],
+                               "start": start, "transformer": transformer}
+    kept = _grammar_file(grammar, start)
+    if kept is None or kept.is_file():
+        return Lark(grammar, cache=str(kept) if kept else False, **options).parse
+    made = kept.with_name(f"{kept.name}.{os.getpid()}.{threading.get_ident()}.tmp")
+    parser = Lark(grammar, cache=str(made), **options)
+    try:
+        os.replace(made, kept)  # whole or not at all: another process may be reading it
+    except OSError:
+        made.unlink(missing_ok=True)
+    return parser.parse
+
+
+def _grammar_file(grammar: str, start: str) -> Path | None:
+    """Where the grammar's analysis is kept (None: nowhere), named by what it depends on."""
+    import sys
+
+    import lark
+    import pddl
+
+    folder = cache_folder()
+    if folder is None:
+        return None
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return None
+    key = hashlib.sha256(repr((grammar, start, lark.__version__, pddl.__version__,
+                               sys.version_info[:2])).encode()).hexdigest()[:20]
+    return folder / f"pddl-{start}-{key}.lark"
 
 
 # ------------------------------------------------------------------------------------- domain

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from kitcomp.errors import PlannerUnavailable
+from kitcomp.resources import cache_folder
 
 JAVA_MIN_VERSION = 17
 JAVA_INSTALL_HINT = (
@@ -98,17 +99,6 @@ def jvm_options(problem: Path) -> tuple[str, ...]:
 
 
 # ---------------------------------------------------------------------------- class archives
-
-
-def cache_folder() -> Path | None:
-    """kitcomp's cache folder (KITCOMP_CACHE, else the user's cache folder), or None: off."""
-    chosen = os.environ.get("KITCOMP_CACHE")
-    if chosen == "off":
-        return None
-    if chosen:
-        return Path(chosen)
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return Path(base, "kitcomp")
 
 
 @dataclass(frozen=True)
