@@ -112,13 +112,13 @@ def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
                                         timeout, validator=validator)  # type: ignore[arg-type]
         model = None
     else:
-        from kitcomp.perception.observe import load_cell
-
         started = time.perf_counter()
-        cell, ontologies = split_paths(paths)
-        # the planner's JVM starts while the ontologies are read
-        with progress_shown() as progress, planning.starting(
-                planner, configuration, formulation):  # type: ignore[arg-type]
+        # the planner's JVM starts while the cell's modules are imported and its files read
+        early = planning.starting(planner, configuration, formulation)  # type: ignore[arg-type]
+        with early, progress_shown() as progress:
+            from kitcomp.perception.observe import load_cell
+
+            cell, ontologies = split_paths(paths)
             progress("compiling", None, None)
             model, _, origins = load_cell(cell, ontologies, init, goal, trust)
             compile_seconds = time.perf_counter() - started

@@ -22,8 +22,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from kitcomp.errors import PlanningError, warn
-from kitcomp.loaders.depth import check_depth
-from kitcomp.loaders.sniff import read_text
 from kitcomp.model import Compiled
 from kitcomp.pddl.requirements import drop_unused_requirements, unused_reason
 from kitcomp.planning.engine import Task
@@ -48,6 +46,9 @@ def read_first(domain: Path, problem: Path, need_model: bool = True) -> PddlFile
     """The files, depth-checked and read by kitcomp's PDDL reader, which refuses what it cannot
     read and what the files use without declaring (LoadError naming the file and line). A
     construct outside kitcomp's subset is refused only with `need_model`."""
+    from kitcomp.loaders.depth import check_depth
+    from kitcomp.loaders.sniff import read_text
+
     texts = []
     for path in (domain, problem):
         if not path.is_file():
