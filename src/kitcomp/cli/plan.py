@@ -96,6 +96,7 @@ def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
       kitcomp plan --domain d.pddl --problem p.pddl
     """
     from kitcomp import planning
+    from kitcomp.planning.checking import pddl_steps
 
     if (domain_file is None) != (problem_file is None):
         raise KitcompError("--domain and --problem go together")
@@ -136,13 +137,13 @@ def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
     if domain_file is None:
         read = model
     why = _why(read, result) if explain_steps and read is not None else None
-    from kitcomp.planning.checking import pddl_steps
-
     doc = result.to_json() | ({"why": why_json(*why)} if why else {})
     pddl_names = _names(model)
+    pddl_plan = tuple(pddl_steps(result.steps, pddl_names)) if pddl_names else result.steps
     if pddl_names is not None:
-        doc["pddl_plan"] = [s.to_json() for s in pddl_steps(result.steps, pddl_names)]
-    written = _write_plan(out, result, doc, model, formulation) if out and result.solved else []
+        doc["pddl_plan"] = [s.to_json() for s in pddl_plan]
+    written = _write_plan(out, replace(result, steps=pddl_plan), doc, model, formulation) \
+        if out and result.solved else []
     if as_json:
         echo_json(doc)
     else:
@@ -229,11 +230,11 @@ def _plan_summary(result: PlanResult) -> str:
     return f"kitcomp: {head} ({result.planner}{config}; {timing})"
 
 
-def _write_plan(out: Path, result: PlanResult, doc: dict[str, Any], model: Compiled | None,
+def _write_plan(out: Path, pddl_plan: PlanResult, doc: dict[str, Any], model: Compiled | None,
                 formulation: str) -> list[Path]:
-    """plan.txt (the PDDL's names, as the PDDL files beside it), plan.json (`doc`: the ontology's
-    names and the PDDL's, and `why` with --explain-steps) and the PDDL, each streamed to its
-    file as it is made; the files are swapped in as one set."""
+    """plan.txt (`pddl_plan`: the plan under the PDDL's names, as the PDDL files beside it),
+    plan.json (`doc`: the ontology's names and the PDDL's, and `why` with --explain-steps) and
+    the PDDL, each streamed to its file as it is made; the files are swapped in as one set."""
     import contextlib
     import json
     from typing import TextIO
@@ -241,25 +242,19 @@ def _write_plan(out: Path, result: PlanResult, doc: dict[str, Any], model: Compi
     from kitcomp.errors import PlanningError
     from kitcomp.fileio import Content, write_texts
     from kitcomp.pddl.emit import write_domain, write_problem
+    from kitcomp.pddl.names import Names
     from kitcomp.planning.lifted import abstraction
 
     def plan_json(f: TextIO) -> None:
         json.dump(doc, f, indent=2)
         f.write("\n")
 
-    from kitcomp.pddl.names import Names
-    from kitcomp.planning.checking import pddl_steps
-
-    def plan_txt(f: TextIO) -> None:
-        steps = result.steps if model is None else pddl_steps(result.steps, Names(model))
-        replace(result, steps=tuple(steps)).write_text(f)
-
     def pddl(compiled: Compiled, prefix: str) -> dict[str, Content]:
         names = Names(compiled)
         return {f"{prefix}domain.pddl": lambda f: write_domain(compiled.domain, f, names),
                 f"{prefix}problem.pddl": lambda f: write_problem(compiled.problem, f, names)}
 
-    files: dict[str, Content] = {"plan.txt": plan_txt, "plan.json": plan_json}
+    files: dict[str, Content] = {"plan.txt": pddl_plan.write_text, "plan.json": plan_json}
     if model is not None:
         files.update(pddl(model, ""))
         # no lifted files when counting does not apply: the faithful problem was planned
