@@ -86,10 +86,16 @@ def check_supported(engine: Engine, need: Needs) -> None:
 
 @dataclass(frozen=True)
 class Solved:
-    """What an engine gave for a model: its verdict, and its plan under the model's names."""
+    """What an engine gave for a task: its verdict, and its plan under the names of the problem
+    it answers (a model's ontology names, or the spelling of a user's files)."""
 
     verdict: Verdict
     steps: tuple[PlanStep, ...]
+
+    @property
+    def times(self) -> dict[str, float]:
+        """The planner's seconds."""
+        return {"plan": self.verdict.seconds}
 
 
 def solve(request: Request, config: Config, model: Compiled) -> Solved:
@@ -102,6 +108,26 @@ def solve(request: Request, config: Config, model: Compiled) -> Solved:
     return Solved(replace(verdict, message=request.said(verdict.message)), steps)
 
 
+def solve_files(request: Request, config: Config, files: PddlFiles) -> Solved:
+    """Solve a user's PDDL files with the time left; the plan comes back spelled as the files
+    spell their names, in whatever letter case the planner wrote them."""
+    verdict = request.engine.solve(files.task(), config, request.left())
+    steps = tuple(verdict.steps)
+    if files.model is not None:
+        actions = {a.name.lower(): a.name for a in files.model.domain.actions}
+        objects = {o.name.lower(): o.name for o in files.model.problem.objects}
+        steps = tuple(PlanStep(actions.get(s.action.lower(), s.action),
+                               tuple(objects.get(a.lower(), a) for a in s.args)) for s in steps)
+    return Solved(replace(verdict, message=request.said(verdict.message)), steps)
+
+
+def unsolved(request: Request, found: Solved) -> PlanResult:
+    """The result of a verdict with no plan (why no plan exists is looked for after the flow,
+    kitcomp.planning.reasons.explained)."""
+    verdict = found.verdict
+    return request.result(verdict.status, verdict.label, found.times, verdict.message)
+
+
 def validated(request: Request, model: Compiled, steps: Sequence[PlanStep], label: str,
               times: Mapping[str, float], invalid: str, solved: str,
               strategy: str = "whole") -> PlanResult:
@@ -109,12 +135,13 @@ def validated(request: Request, model: Compiled, steps: Sequence[PlanStep], labe
     after the step count, or "error" saying `invalid` and why."""
     checked = reported(request.progress, "validating", len(steps), lambda: check_model(
         model, steps, request.validator, request.read))
-    return _judged(request, checked, steps, label, times, invalid, solved, strategy)
+    return judged(request, checked, steps, label, times, invalid, solved, strategy)
 
 
-def _judged(request: Request, checked: Checked, steps: Sequence[PlanStep], label: str,
-            times: Mapping[str, float], invalid: str, solved: str,
-            strategy: str = "whole") -> PlanResult:
+def judged(request: Request, checked: Checked, steps: Sequence[PlanStep], label: str,
+           times: Mapping[str, float], invalid: str, solved: str,
+           strategy: str = "whole") -> PlanResult:
+    """A validation's result: "solved", or "error" saying `invalid` and why."""
     times = {**times, **checked.times}
     if checked.why is not None:
         return request.result("error", label, times, f"{invalid}: {checked.why}",
@@ -125,25 +152,12 @@ def _judged(request: Request, checked: Checked, steps: Sequence[PlanStep], label
 
 def plan_files(request: Request, config: Config, files: PddlFiles,
                up_problem: object) -> PlanResult:
-    """Solve a user's PDDL files, spell the plan as the files do, validate it against them."""
+    """A user's PDDL files: solve, spell the plan as the files do, validate it against them."""
     if files.model is not None:
         check_supported(request.engine, needs(files.model))
-    verdict = request.engine.solve(files.task(), config, request.left())
-    times = {"plan": verdict.seconds}
-    message = request.said(verdict.message)
-    if verdict.status != "solved":
-        return request.result(verdict.status, verdict.label, times, message)
-    steps = spelled(verdict.steps, files.model)
-    checked = check_files(files, up_problem, steps, request.validator)
-    return _judged(request, checked, steps, verdict.label, times,
-                   "the planner's plan does not validate", "validated")
-
-
-def spelled(steps: Sequence[PlanStep], model: Compiled | None) -> tuple[PlanStep, ...]:
-    """Steps a planner wrote (in any letter case) as the files spell the names."""
-    if model is None:
-        return tuple(steps)
-    actions = {a.name.lower(): a.name for a in model.domain.actions}
-    objects = {o.name.lower(): o.name for o in model.problem.objects}
-    return tuple(PlanStep(actions.get(s.action.lower(), s.action),
-                          tuple(objects.get(a.lower(), a) for a in s.args)) for s in steps)
+    found = solve_files(request, config, files)
+    if found.verdict.status != "solved":
+        return unsolved(request, found)
+    checked = check_files(files, up_problem, found.steps, request.validator)
+    return judged(request, checked, found.steps, found.verdict.label, found.times,
+                  "the planner's plan does not validate", "validated")

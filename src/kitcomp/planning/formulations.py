@@ -23,7 +23,7 @@ from kitcomp.model import Compiled, PlanResult, PlanStep, Status
 from kitcomp.model.state import State
 from kitcomp.planning.decompose import Split, plan_per_kit, split_goal
 from kitcomp.planning.engine import Config, Formulation, needs, refusal
-from kitcomp.planning.flow import Request, solve, validated
+from kitcomp.planning.flow import Request, solve, unsolved, validated
 from kitcomp.planning.lifted import Abstraction, BindError, abstraction, bind
 from kitcomp.progress import Progress, reported
 
@@ -48,10 +48,9 @@ def faithful(request: Request, model: Compiled, config: Config) -> PlanResult:
     """The per-part problem: solve, validate."""
     found = reported(request.progress, "planning (faithful)", 1,
                      lambda: solve(request, config, model))
-    verdict, times = found.verdict, {"plan": found.verdict.seconds}
-    if verdict.status != "solved":
-        return request.result(verdict.status, verdict.label, times, verdict.message)
-    return validated(request, model, found.steps, verdict.label, times,
+    if found.verdict.status != "solved":
+        return unsolved(request, found)
+    return validated(request, model, found.steps, found.verdict.label, found.times,
                      "the planner's plan does not validate", "validated")
 
 
@@ -63,8 +62,7 @@ def lifted(request: Request, model: Compiled, ab: Abstraction, config: Config) -
     """The counted problem: solve, bind parts, validate against the faithful problem."""
     found = reported(request.progress, "planning (lifted)", 1,
                      lambda: solve(request, config, ab.lifted))
-    verdict, label = found.verdict, _label(ab, found.verdict.label)
-    times = {"plan": verdict.seconds}
+    verdict, label, times = found.verdict, _label(ab, found.verdict.label), found.times
     if verdict.status == "timeout":
         return request.result("timeout", label, times, f"{verdict.message} (lifted)")
     if verdict.status != "solved":
