@@ -261,3 +261,18 @@ def test_enhsp_classes_are_loaded_from_an_archive_made_once(
     monkeypatch.setenv("HOME", str(tmp_path / "home"))
     assert plan(a2b2c1).status == "solved"
     assert not (tmp_path / "home").exists()
+
+
+@needs_java
+@pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="needs Linux /proc")
+def test_a_session_keeps_the_next_planner_ready(a2b2c1: Compiled) -> None:
+    """The monitor's re-plans: between two requests one planner process waits for the next
+    problem; closing the session stops it."""
+    from kitcomp.planning.session import Session
+
+    before = set(_children())
+    with Session() as again:
+        for _ in range(2):
+            assert again(a2b2c1).status == "solved"
+            assert len(set(_children()) - before) == 1
+    assert set(_children()) <= before

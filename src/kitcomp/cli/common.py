@@ -290,9 +290,17 @@ def read_scene_file(path: Path, known_classes: set[str] | None = None) -> Scene:
     return snapshot
 
 
-def planner_for(planner: str, configuration: str | None, timeout: float | None) -> Planner:
-    """A planner for the monitor and the twin: the library's default formulation."""
+def planner_for(planner: str, configuration: str | None, timeout: float | None,
+                again: bool = False) -> Planner:
+    """A planner for the monitor and the twin: the library's default formulation. `again`: one
+    that plans again and again (the monitor's re-plans), the planner's process started before
+    each request (kitcomp.planning.session)."""
     from kitcomp import planning
+
+    if again:
+        from kitcomp.planning.session import Session
+
+        return Session(planner, configuration, timeout)
 
     def run(model: Compiled) -> PlanResult:
         return planning.plan(model, planner, configuration, timeout)

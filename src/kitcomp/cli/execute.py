@@ -181,7 +181,7 @@ def monitor_command(paths: tuple[Path, ...], scenes_dir: Path, plan_file: Path |
     classes, outside = knowledge.class_names(), mesh_outside()
     snapshots = Snapshots(files, lambda f: read_scene(f, classes, mesh_outside=outside),
                           knowledge, simulate)
-    planner = planner_for("enhsp", None, timeout)
+    planner = planner_for("enhsp", None, timeout, again=True)  # re-plans start no process
     with progress_shown() as progress:
         if resume and not restart:
             given = load_plan(plan_file, model, planner) if plan_file is not None else None

@@ -8,9 +8,11 @@ import contextvars
 import importlib.util
 import os
 import shutil
+import signal
 import subprocess
 import tempfile
 import time
+import weakref
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -134,6 +136,8 @@ class Early:
         self.archive = class_archive(java, jar(), options)
         (r1, w1), (r2, w2) = os.pipe(), os.pipe()
         self.writes = [w1, w2]
+        # left running at exit (a block never ended): the JVM and its folder go then
+        self._at_exit = weakref.finalize(self, shutil.rmtree, self.tmp, True)
         try:
             self.proc = _launch(_command(java, options, self.archive,
                                          (f"/dev/fd/{r1}", f"/dev/fd/{r2}"), self.plan_file,
@@ -144,6 +148,7 @@ class Early:
         finally:
             os.close(r1)
             os.close(r2)
+        weakref.finalize(self, _end, self.proc)
 
     def fits(self, flags: tuple[str, ...], problem: Path) -> bool:
         """Whether this process can plan `problem` with `flags` (once)."""
@@ -182,7 +187,15 @@ class Early:
             kill(proc)
         if not self.used:
             self.archive.keep(False)
-        shutil.rmtree(self.tmp, ignore_errors=True)
+        self._at_exit()
+
+
+def _end(proc: subprocess.Popen[str]) -> None:
+    """At exit, an early process no request took: killed (it would end by itself once its
+    pipes close, with an error about its input)."""
+    if proc.poll() is None:
+        with contextlib.suppress(OSError):
+            os.killpg(proc.pid, signal.SIGKILL)
 
 
 _EARLY: contextvars.ContextVar[Early | None] = contextvars.ContextVar("kitcomp_enhsp_early",
@@ -205,7 +218,8 @@ def started_early(config: Config) -> Iterator[None]:
     try:
         yield
     finally:
-        _EARLY.reset(token)
+        with contextlib.suppress(ValueError):  # a block left in another context (at exit)
+            _EARLY.reset(token)
         early.stop()
 
 
