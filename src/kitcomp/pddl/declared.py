@@ -127,26 +127,37 @@ def check_problem(domain: Domain, objects: Sequence[KittingObject], init: Iterab
             raise _fail(f"object {o.name} is of type {o.type}, which the domain does not "
                         "declare", line_of(text, [o.name], [":objects"], bare=True), where)
     names = {o.name.lower() for o in objects}
-    for section, said, uses in _facts(init, values, goal):
+    for section, item, uses in _facts(init, values, goal):
         wrong = known.wrong(uses)
+        missing = next((a for _, _, args in uses for a in args if a.lower() not in names), None)
+        if wrong is None and missing is None:
+            continue
+        said = _said(item)
         if wrong is not None:
             what, (_, name, args) = wrong
             raise _fail(f"{said} uses {what}", line_of(text, [name, *args], [section]), where)
-        for _, name, args in uses:
-            missing = next((a for a in args if a.lower() not in names), None)
-            if missing is not None:
-                none = "" if objects else " (it has no :objects)"
-                raise _fail(f"{said} names {missing}, which is not an object of the problem"
-                            f"{none}", line_of(text, [name, *args], [section]), where)
+        _, name, args = next(u for u in uses if missing in u[2])
+        none = "" if objects else " (it has no :objects)"
+        raise _fail(f"{said} names {missing}, which is not an object of the problem{none}",
+                    line_of(text, [name, *args], [section]), where)
+
+
+def _said(item: Atom | FunctionTerm | Condition) -> str:
+    """How a message names an init fact, an init value or a goal condition."""
+    if isinstance(item, Atom):
+        return f"init fact {item.text()}"
+    if isinstance(item, FunctionTerm):
+        return f"the init value of {item.text()}"
+    return f"goal condition {item.text()}"
 
 
 def _facts(init: Iterable[Atom], values: Mapping[FunctionTerm, object],
-           goal: Sequence[Condition]) -> Iterator[tuple[str, str, list[Use]]]:
-    """(section, how a message names it, its uses) of each init fact, value and goal condition."""
-    for atom in sorted(init):
-        yield ":init", f"init fact {atom.text()}", [("predicate", atom.predicate, atom.args)]
-    for term in sorted(values):
-        yield ":init", f"the init value of {term.text()}", [("function", term.function,
-                                                             term.args)]
+           goal: Sequence[Condition]
+           ) -> Iterator[tuple[str, Atom | FunctionTerm | Condition, list[Use]]]:
+    """(section, the item, its uses) of each init fact, init value and goal condition."""
+    for atom in init:
+        yield ":init", atom, [("predicate", atom.predicate, atom.args)]
+    for term in values:
+        yield ":init", term, [("function", term.function, term.args)]
     for g in goal:
-        yield ":goal", f"goal condition {g.text()}", list(_uses(g))
+        yield ":goal", g, list(_uses(g))

@@ -58,6 +58,10 @@ _OPENING = ("define", "domain", "problem", "and", "or", "not", "imply", "exists"
 _KEYWORD = re.compile(r"(?<=\()(\s*)(" + "|".join(_OPENING) + r")(?![\w-])"
                       r"|:[a-z][\w-]*|(?<=\s-\s)(?:object|number)(?![\w-])",
                       re.IGNORECASE | re.ASCII)
+#: A keyword with an upper-case letter in it: only then is there anything to lower-case.
+_UPPER_KEYWORD = re.compile(r"\(\s*(?=[a-z-]*[A-Z])(?i:" + "|".join(_OPENING) + r")(?![\w-])"
+                            r"|:(?=[\w-]*[A-Z])[a-zA-Z][\w-]*"
+                            r"|\s-\s(?=[a-z]*[A-Z])(?i:object|number)(?![\w-])", re.ASCII)
 
 
 class Unsupported(LoadError):
@@ -66,16 +70,13 @@ class Unsupported(LoadError):
 
 def normal_case(text: str) -> str:
     """`text` with its keywords in lower case (`(DEFINE (DOMAIN k)` -> `(define (domain k)`),
-    comments and names as they are; every line and column stays where it was."""
-    if not re.search(r"[A-Z]", text):
-        return text
-    lines = text.split("\n")
-    for i, line in enumerate(lines):
-        code, sep, comment = line.partition(";")
-        lowered = _KEYWORD.sub(lambda m: m.group(0).lower(), code)
-        if lowered != code:
-            lines[i] = lowered + sep + comment
-    return "\n".join(lines)
+    names as they are; every line and column stays where it was. (A keyword in a comment is
+    lower-cased too: a comment says nothing to a reader.)"""
+    return _KEYWORD.sub(_lower, text) if _UPPER_KEYWORD.search(text) else text
+
+
+def _lower(found: re.Match[str]) -> str:
+    return found.group(0).lower()
 
 
 def _fail(what: str, where: str) -> LoadError:
