@@ -43,7 +43,8 @@ def _kitcomp(cell: Path, formulation: str, timeout: float) -> Run:
 
 
 def _nist(domain: Path, problem: Path, timeout: float) -> Run:
-    from kitcomp.planning.enhsp_process import check_java, jar
+    from kitcomp.planning.enhsp_process import jar
+    from kitcomp.planning.java import check_java
 
     with tempfile.TemporaryDirectory() as tmp:
         return run([check_java(), "-jar", str(jar()), "-o", str(domain), "-f", str(problem),

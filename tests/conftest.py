@@ -38,7 +38,7 @@ def runner() -> CliRunner:
 def _java_missing() -> str | None:
     """Why ENHSP cannot run here (no java, or older than 17), as the planner says it; or None."""
     from kitcomp.errors import PlanningError
-    from kitcomp.planning.enhsp import check_java
+    from kitcomp.planning.java import check_java
 
     try:
         check_java()

@@ -20,11 +20,9 @@ from __future__ import annotations
 import os
 import time
 from collections.abc import Sequence
-from contextlib import AbstractContextManager, nullcontext
 from dataclasses import replace
 from pathlib import Path
 
-from kitcomp.errors import KitcompError
 from kitcomp.model import Compiled, PlanResult, PlanStep, Status
 from kitcomp.planning import checking, refusals, registry
 from kitcomp.planning.checking import DEFAULT_VALIDATOR, VALIDATORS, Validator
@@ -35,7 +33,7 @@ from kitcomp.planning.flow import Request, check_supported, plan_files, seconds_
 from kitcomp.planning.formulations import PER_KIT_FROM, Strategy, check_choices, plan_model
 from kitcomp.planning.java import check_java
 from kitcomp.planning.reasons import explained, proven_unsolvable
-from kitcomp.planning.registry import planners
+from kitcomp.planning.registry import planners, starting
 from kitcomp.planning.unified import oneshot_planners
 from kitcomp.planning.validate import ReadBack
 from kitcomp.progress import Progress, silent
@@ -44,18 +42,6 @@ __all__ = ["DEFAULT_VALIDATOR", "ENHSP_DEFAULT", "ENHSP_LIFTED_DEFAULT", "ENHSP_
            "PER_KIT_FROM", "VALIDATORS", "PlanResult", "PlanStep", "Status", "Validator",
            "check_java", "oneshot_planners", "plan", "plan_pddl", "planners", "starting",
            "validate"]
-
-
-def starting(planner: str = "enhsp", configuration: str | None = None,
-             formulation: Formulation = "lifted") -> AbstractContextManager[None]:
-    """A block in which the planner's process is already starting (ENHSP's JVM, for a small
-    problem), for the first `plan()` inside it: the start-up overlaps the caller's work, such
-    as reading the ontologies. Nothing is started for a request that cannot be made."""
-    try:
-        engine = registry.engine(planner)
-        return engine.starting(engine.configure(configuration, formulation))
-    except KitcompError:
-        return nullcontext()
 
 
 def _request(planner: str, configuration: str | None, timeout: float | None,

@@ -14,10 +14,11 @@ line in ENGINES.
 from __future__ import annotations
 
 from collections.abc import Callable
+from contextlib import AbstractContextManager, nullcontext
 
-from kitcomp.errors import PlanningError
+from kitcomp.errors import KitcompError, PlanningError
 from kitcomp.planning import enhsp, lpg
-from kitcomp.planning.engine import Engine
+from kitcomp.planning.engine import Engine, Formulation
 
 #: Prefix of unified-planning's engines: `up:tamer`.
 UP = "up:"
@@ -53,3 +54,15 @@ def planners() -> list[str]:
     from kitcomp.planning.unified import oneshot_planners
 
     return [*ENGINES, *(f"{UP}{n}" for n in oneshot_planners())]
+
+
+def starting(planner: str = "enhsp", configuration: str | None = None,
+             formulation: Formulation = "lifted") -> AbstractContextManager[None]:
+    """A block in which the planner's process is already starting (ENHSP's JVM, for a small
+    problem), for the first `plan()` inside it: the start-up overlaps the caller's work, such
+    as reading the ontologies. Nothing is started for a request that cannot be made."""
+    try:
+        found = engine(planner)
+        return found.starting(found.configure(configuration, formulation))
+    except KitcompError:
+        return nullcontext()
