@@ -115,7 +115,8 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--out", type=Path, default=RESULTS / "startup.md")
     args = parser.parse_args(argv)
     plan_head = ["| cell | kitcomp plan, end to end (s) | ENHSP alone, `java -jar` (s) | "
-                 "kitcomp / ENHSP | ENHSP alone, kitcomp's JVM options (s) | kitcomp / ENHSP |",
+                 "kitcomp / ENHSP | ENHSP alone, kitcomp's JVM options, no class archive (s) | "
+                 "kitcomp / ENHSP |",
                  "|---|---:|---:|---:|---:|---:|"]
     replan_head = ["| cell | first plan in the process (s) | each re-plan (s) | ENHSP alone, "
                    "`java -jar` (s) | re-plan / ENHSP | `kitcomp plan`, a new process (s) |",
