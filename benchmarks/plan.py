@@ -24,7 +24,7 @@ import tempfile
 from pathlib import Path
 
 from benchmarks.nist_formulation import domain_file, problem_text
-from benchmarks.proc import Run, median, run
+from benchmarks.proc import Run, median, run, write_results
 from kitcomp.tools.generate import spec_for, write_cell
 
 RESULTS = Path(__file__).resolve().parent / "results"
@@ -43,7 +43,8 @@ def _kitcomp(cell: Path, formulation: str, timeout: float) -> Run:
 
 
 def _nist(domain: Path, problem: Path, timeout: float) -> Run:
-    from kitcomp.planning.enhsp import check_java, jar
+    from kitcomp.planning.enhsp_process import jar
+    from kitcomp.planning.java import check_java
 
     with tempfile.TemporaryDirectory() as tmp:
         return run([check_java(), "-jar", str(jar()), "-o", str(domain), "-f", str(problem),
@@ -143,9 +144,7 @@ def main(argv: list[str] | None = None) -> None:
         *rows,
         "",
     ]
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text("\n".join(lines), encoding="utf-8")
-    print(f"\nwritten to {args.out}", file=sys.stderr)
+    write_results(args.out, lines)
 
 
 if __name__ == "__main__":

@@ -16,7 +16,7 @@ from kitcomp.model.numbers import exact, number_text, unholdable
 from kitcomp.model.state import State
 from kitcomp.pddl.emit import problem_text
 from kitcomp.pddl.names import Names
-from kitcomp.planning import engine
+from kitcomp.planning import unified
 from kitcomp.planning.validate import validate
 from tests.conftest import EXAMPLE, ONTOLOGIES, needs_java
 from tests.refusals import invoke, nothing_in, refused
@@ -135,7 +135,7 @@ def test_kitcomps_validator_agrees_with_unified_plannings_exact_one(
     model = _model(_cell(tmp_path, capacity))
     steps = _three_a_parts()
     names = Names(model)
-    up = engine.validation_message(engine.build_problem(model, names), [
+    up = unified.validation_message(unified.build_problem(model, names), [
         PlanStep(names.actions.pddl(s.action), tuple(names.objects.pddl(a) for a in s.args))
         for s in steps])
     ours = validate(model, steps)

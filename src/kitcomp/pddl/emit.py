@@ -14,7 +14,7 @@ from typing import TextIO
 from kitcomp.fileio import write_texts
 from kitcomp.model import Action, Compiled, Domain, KittingClass, Literal, Problem
 from kitcomp.model.text import Naming
-from kitcomp.pddl.names import NameMap, Names
+from kitcomp.pddl.names import NameMap, Names, safe
 
 OBJECTS_PER_LINE = 8
 
@@ -22,7 +22,7 @@ OBJECTS_PER_LINE = 8
 def _vars(types: Iterable[str]) -> list[str]:
     """Variable names for a declaration: the type name in lower case, numbered when repeated."""
     types = list(types)
-    base = [t.lower() for t in types]
+    base = [safe(t).lower() for t in types]
     repeated = {b for b in base if base.count(b) > 1}
     count: dict[str, int] = defaultdict(int)
     names = []
@@ -35,7 +35,7 @@ def _vars(types: Iterable[str]) -> list[str]:
 def _naming(names: Names, variables: bool) -> Naming:
     """Names as the PDDL text writes them; arguments as `?variables` in actions."""
     def arg(name: str) -> str:
-        return f"?{name}"
+        return f"?{safe(name)}"
 
     return Naming(names.predicates.pddl, names.functions.pddl, names.actions.pddl,
                   arg if variables else names.objects.pddl)
@@ -94,12 +94,12 @@ def requirements(domain: Domain) -> str:
 
 
 def _signature(params: Iterable[tuple[str, str]], types: NameMap) -> str:
-    return " ".join(f"?{n} - {types.pddl(t)}" for n, t in params)
+    return " ".join(f"?{safe(n)} - {types.pddl(t)}" for n, t in params)
 
 
 def write_domain(domain: Domain, out: TextIO, names: Names) -> None:
     """Write the PDDL domain of `domain` to `out`."""
-    out.write(f"(define (domain {domain.name})\n")
+    out.write(f"(define (domain {names.domain})\n")
     out.write(f"  (:requirements {requirements(domain)})\n")
     write_types(out, domain.types, names.types)
     out.write("  (:predicates\n")
@@ -141,8 +141,8 @@ def _write_action(out: TextIO, action: Action, names: Names) -> None:
 def write_problem(problem: Problem, out: TextIO, names: Names) -> None:
     """Write the PDDL problem of `problem` to `out`."""
     w = _naming(names, variables=False)
-    out.write(f"(define (problem {problem.name})\n")
-    out.write(f"  (:domain {problem.domain_name})\n")
+    out.write(f"(define (problem {names.problem})\n")
+    out.write(f"  (:domain {names.problem_domain})\n")
     out.write("  (:objects\n")
     by_type: defaultdict[str, list[str]] = defaultdict(list)
     for o in problem.objects:
