@@ -20,7 +20,7 @@ from .refusals import invoke, nothing_in, refused
 SCENE = EXAMPLE / "scenes" / "00-initial.json"
 RUN = EXAMPLE / "runs" / "part-dropped"
 PLAN = Path(__file__).parent / "data" / "a2b2c1-plan.txt"
-CRCL = Path(__file__).parent / "data" / "crcl" / "CRCLProgramInstance.xsd"  # NIST's CRCL schema
+CRCL = Path(__file__).parents[1] / "schemas" / "crcl" / "CRCLProgramInstance.xsd"  # NIST's
 
 
 @pytest.mark.parametrize(("argv", "line"), [
@@ -104,8 +104,8 @@ def test_pddl_errors_name_the_file_and_line(tmp_path: Path) -> None:
 
 
 def test_unified_planning_names_the_file_at_fault(tmp_path: Path) -> None:
-    """With unified-planning alone reading the files, a problem it refuses is the problem's
-    fault, said in one line."""
+    """With unified-planning alone validating, a problem that uses an undeclared type is the
+    problem's fault, said in one line with its line: kitcomp's reader reads the files first."""
     good = tmp_path / "good"
     assert invoke(["compile", EXAMPLE, "-o", good]).exit_code == 0
     bad = tmp_path / "typo.pddl"
@@ -113,7 +113,10 @@ def test_unified_planning_names_the_file_at_fault(tmp_path: Path) -> None:
                    .replace("robot_1 - Robot", "robot_1 - Robott"), encoding="utf-8")
     result = invoke(["plan", "--domain", good / "domain.pddl", "--problem", bad,
                      "--validator", "unified-planning", "-o", tmp_path / "out"])
-    refused(result, bad, None, ("not a valid PDDL problem", "'robott' is not declared"))
+    line = next(n for n, text in enumerate(bad.read_text(encoding="utf-8").splitlines(), 1)
+                if "Robott" in text)
+    refused(result, bad, f"line {line}", ("object robot_1 is of type Robott",
+                                          "which the domain does not declare"))
     nothing_in(tmp_path / "out")
 
 
@@ -137,11 +140,11 @@ def test_a_killed_planner_is_an_error_that_says_so(tmp_path: Path,
                     "kill -9 $$\n", encoding="utf-8")
     java.chmod(0o755)
     monkeypatch.setenv("PATH", f"{fake}{os.pathsep}{os.environ['PATH']}")
-    import kitcomp.planning.enhsp as enhsp
+    from kitcomp.planning.java import java_major
 
-    enhsp._java_major.cache_clear()
+    java_major.cache_clear()
     result = invoke(["plan", EXAMPLE, "--json"])
-    enhsp._java_major.cache_clear()
+    java_major.cache_clear()
     assert result.exit_code == 5, result.stderr
     assert "killed by SIGKILL" in result.stderr
     assert "unsolvable" not in result.stderr
@@ -219,3 +222,39 @@ def test_a_cell_too_large_to_read_back_is_not_generated(sizes: list[str], tmp_pa
     assert result.exit_code == 2, result.stderr
     assert "more than the 100,000 a generated cell may have" in result.stderr
     nothing_in(out)
+
+
+@pytest.mark.parametrize(("argv", "option"), [
+    (["compile", EXAMPLE, "-o", ""], "'-o' / '--out'"),
+    (["plan", EXAMPLE, "-o", " "], "'-o' / '--out'"),
+    (["check-predicates", SCENE, "--plot", ""], "'--plot'"),
+    (["convert", EXAMPLE / "init.owl", "-o", ""], "'-o' / '--out'"),
+])
+def test_an_empty_output_path_is_refused(argv: list[object], option: str,
+                                         tmp_path: Path) -> None:
+    """`-o ""` is no path at all; it used to write into the current folder."""
+    result = subprocess.run([sys.executable, "-m", "kitcomp.cli", *map(str, argv)],
+                            capture_output=True, text=True, cwd=tmp_path)
+    assert result.returncode == 2, result.stderr
+    (line,) = result.stderr.splitlines()
+    assert f"invalid value for {option}: an empty path names no file or folder" in line
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_scene_error_under_json_names_the_file(tmp_path: Path) -> None:
+    scene = tmp_path / "scene.json"
+    scene.write_text('{"objects": [1]}', encoding="utf-8")
+    for command in ("check-predicates", "relations"):
+        result = invoke([command, scene, "--json"])
+        assert result.exit_code == 2
+        error = json.loads(result.stdout)["error"]
+        assert (error["file"], error["where"]) == (str(scene), "$.objects[0]"), error
+
+
+def test_convert_says_what_nists_soap_xml_is() -> None:
+    soap = Path(__file__).parent / "data" / "nist" / "soapInstances.xml"
+    for out in ("x.owl", "x.json"):
+        line = refused(invoke(["convert", soap, "-o", out]), soap, None,
+                       ("NIST's SOAP XML", "a domain, not an instance file",
+                        "compile and plan read this file as it is"))
+        assert "already" not in line

@@ -4,10 +4,10 @@ it alone plans, compiles to CRCL and runs on the twin."""
 from __future__ import annotations
 
 import json
-import shutil
 from pathlib import Path
 
 import pytest
+from benchmarks.variants import with_part_type_d
 from click.testing import CliRunner
 
 from kitcomp import load_cell
@@ -16,7 +16,7 @@ from kitcomp.loaders.scene import read_any_scene, read_scene
 
 from .conftest import EXAMPLE, ROOT, needs_java
 
-CRCL_SCHEMA = ROOT / "tests" / "data" / "crcl" / "CRCLProgramInstance.xsd"
+CRCL_SCHEMA = ROOT / "schemas" / "crcl" / "CRCLProgramInstance.xsd"  # NIST's, shipped
 INITIAL = EXAMPLE / "scenes" / "00-initial.json"
 
 
@@ -58,86 +58,9 @@ def test_the_cell_knows_its_kit_design_and_what_its_robot_can_do() -> None:
     assert cell.provenance.init.endswith("init.owl")
 
 
-def _owl(*items: str) -> str:
-    return "\n".join(f"    {i}" for i in items)
-
-
-def _individual(name: str, cls: str) -> str:
-    return _owl(f'<Declaration><NamedIndividual abbreviatedIRI="cell:{name}"/></Declaration>',
-                f'<ClassAssertion><Class abbreviatedIRI="kit:{cls}"/><NamedIndividual '
-                f'abbreviatedIRI="cell:{name}"/></ClassAssertion>')
-
-
-def _link(prop: str, subject: str, obj: str) -> str:
-    return _owl(f'<ObjectPropertyAssertion><ObjectProperty abbreviatedIRI="kit:{prop}"/>'
-                f'<NamedIndividual abbreviatedIRI="cell:{subject}"/><NamedIndividual '
-                f'abbreviatedIRI="cell:{obj}"/></ObjectPropertyAssertion>')
-
-
-def _value(prop: str, subject: str, value: float) -> str:
-    return _owl(f'<DataPropertyAssertion><DataProperty abbreviatedIRI="kit:{prop}"/>'
-                f'<NamedIndividual abbreviatedIRI="cell:{subject}"/><Literal datatypeIRI='
-                f'"http://www.w3.org/2001/XMLSchema#decimal">{value}</Literal>'
-                "</DataPropertyAssertion>")
-
-
-def _pose(name: str, ref: str, point: tuple[float, float, float]) -> list[str]:
-    """A pose location of `name` relative to `ref`, axes along the reference's."""
-    lines = [_individual(f"{name}_location", "PoseOnlyLocation"),
-             _link("hasSolidObject_PrimaryLocation", name, f"{name}_location"),
-             _link("hasPhysicalLocation_RefObject", f"{name}_location", ref),
-             _individual(f"{name}_point", "Point"),
-             _link("hasPoseLocation_Point", f"{name}_location", f"{name}_point")]
-    lines += [_value(f"hasPoint_{c}", f"{name}_point", v) for c, v in zip("XYZ", point,
-                                                                         strict=True)]
-    for axis, vector in (("XAxis", (1, 0, 0)), ("ZAxis", (0, 0, 1))):
-        lines += [_individual(f"{name}_{axis}", "Vector"),
-                  _link(f"hasPoseLocation_{axis}", f"{name}_location", f"{name}_{axis}")]
-        lines += [_value(f"hasVector_{c}", f"{name}_{axis}", v) for c, v in zip("IJK", vector,
-                                                                             strict=True)]
-    return lines
-
-
-def _part_type_d() -> str:
-    """Part type D as a user adds it to the init file: its SKU and shape, a parts tray (on the
-    floor beside the parts stand) with two parts, and a slot of the kit design."""
-    lines = [_individual("sku_part_d", "StockKeepingUnit"),
-             _individual("shape_sku_part_d", "BoxyShape"),
-             _value("hasBoxyShape_Length", "shape_sku_part_d", 0.04),
-             _value("hasBoxyShape_Width", "shape_sku_part_d", 0.03),
-             _value("hasBoxyShape_Height", "shape_sku_part_d", 0.02),
-             _link("hasStockKeepingUnit_Shape", "sku_part_d", "shape_sku_part_d"),
-             _link("hasStockKeepingUnit_EndEffectorRef", "sku_part_d", "part_gripper"),
-             _individual("part_d_tray", "PartsTray"),
-             _link("hasSkuObject_Sku", "part_d_tray", "sku_parts_tray"),
-             _link("hasPartsTray_PartSku", "part_d_tray", "sku_part_d"),
-             *_pose("part_d_tray", "kitting_workstation_1", (0.0, 1.3, 0.0))]
-    for n, x in ((1, -0.05), (2, 0.05)):
-        part = f"part_d_{n}"
-        lines += [_individual(part, "Part"), _link("hasSkuObject_Sku", part, "sku_part_d"),
-                  *_pose(part, "part_d_tray", (x, 0.0, 0.0))]
-    lines += [_individual("slot_a2b2c1_d_1", "PartRefAndPose"),
-              _link("hasKitDesign_PartRefAndPose", "kit_design_a2b2c1", "slot_a2b2c1_d_1"),
-              _link("hasPartRefAndPose_Sku", "slot_a2b2c1_d_1", "sku_part_d"),
-              _individual("slot_d_point", "Point"),
-              _link("hasPartRefAndPose_Point", "slot_a2b2c1_d_1", "slot_d_point"),
-              _value("hasPoint_X", "slot_d_point", 0.1), _value("hasPoint_Y", "slot_d_point",
-                                                                0.065),
-              _value("hasPoint_Z", "slot_d_point", 0.0)]
-    return "\n".join(lines) + "\n"
-
-
 @pytest.fixture
 def cell_with_d(tmp_path: Path) -> Path:
-    cell = tmp_path / "a2b2c1d"
-    cell.mkdir()
-    for name in ("init.owl", "goal.owl", "catalog-v001.xml"):
-        shutil.copy(EXAMPLE / name, cell / name)
-    init = cell / "init.owl"
-    text = init.read_text(encoding="utf-8")
-    init.write_text(text.replace("</Ontology>", _part_type_d() + "</Ontology>"),
-                    encoding="utf-8")
-    return cell
+    return with_part_type_d(tmp_path / "a2b2c1d")
 
 
 def test_part_type_d_added_to_the_init_file_alone_is_in_the_problem(cell_with_d: Path) -> None:

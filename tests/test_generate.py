@@ -19,7 +19,7 @@ from kitcomp.tools.generate import spec_for, write_cell
 
 from .conftest import ROOT, needs_java
 
-CRCL_SCHEMA = ROOT / "tests" / "data" / "crcl" / "CRCLProgramInstance.xsd"
+CRCL_SCHEMA = ROOT / "schemas" / "crcl" / "CRCLProgramInstance.xsd"  # NIST's, shipped
 APART = (RCC8.DC, RCC8.EC)  # along one axis: the two do not share inside
 
 

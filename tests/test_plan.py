@@ -6,16 +6,17 @@ import json
 import re
 import subprocess
 import sys
-from dataclasses import FrozenInstanceError
+from dataclasses import FrozenInstanceError, replace
 from pathlib import Path
 
 import pytest
 
 import kitcomp
 from kitcomp.errors import PlanningError
-from kitcomp.model import Compiled, PlanResult, PlanStep
+from kitcomp.model import Atom, Compiled, Literal, PlanResult, PlanStep
+from kitcomp.model.soap import condition_key
 from kitcomp.planning import ENHSP_DEFAULT, ENHSP_PRESETS, check_java, plan, plan_pddl, validate
-from kitcomp.planning.enhsp import read_verdict
+from kitcomp.planning.enhsp_process import read_verdict
 from kitcomp.tools.generate import spec_for, write_cell
 
 from .conftest import JAVA_MISSING, needs_java
@@ -119,8 +120,10 @@ def test_old_java_is_a_planning_error(monkeypatch: pytest.MonkeyPatch, tmp_path:
 def test_bad_planner_or_configuration(a2b2c1: Compiled) -> None:
     if JAVA_MISSING:
         pytest.skip(JAVA_MISSING)
-    with pytest.raises(PlanningError, match="no unified-planning oneshot planner named"):
+    with pytest.raises(PlanningError, match="unknown planner 'no-such-planner'"):
         plan(a2b2c1, planner="no-such-planner")
+    with pytest.raises(PlanningError, match="no unified-planning oneshot planner named"):
+        plan(a2b2c1, planner="up:no-such-planner")
     with pytest.raises(PlanningError, match="unknown ENHSP configuration 'sat-hmax'"):
         plan(a2b2c1, configuration="sat-hmax")
     with pytest.raises(PlanningError, match="unknown formulation"):
@@ -188,31 +191,12 @@ def test_tampered_plan_fails_validation(a2b2c1: Compiled, a2b2c1_result: PlanRes
 
 
 @needs_java
-def test_planner_plan_that_does_not_validate_is_an_error(
-        monkeypatch: pytest.MonkeyPatch, a2b2c1: Compiled) -> None:
-    from kitcomp.planning import enhsp
-
-    parse = enhsp.parse_plan_text
-
-    def drop_a_step(text: str) -> list[tuple[str, tuple[str, ...]]]:
-        steps = parse(text)
-        return steps[:6] + steps[7:]
-
-    monkeypatch.setattr(enhsp, "parse_plan_text", drop_a_step)
-    for formulation in ("faithful", "lifted"):
-        result = plan(a2b2c1, formulation=formulation)  # type: ignore[arg-type]
-        assert result.status == "error" and not result.steps
-        assert "does not validate" in result.message or "no applicable" in result.message
-
-
-@needs_java
-def test_unsolvable_goal(example_copy: Path) -> None:
-    init = example_copy / "init.owl"
-    text, n = re.subn(r'(init\.capacity-kit\.kit_a2b2c1\.part_c_tray"/>'
-                      r'<Literal[^>]*>)1(</Literal>)', r"\g<1>9\2", init.read_text())
-    assert n == 1
-    init.write_text(text)
-    model = kitcomp.load(example_copy)
+def test_unsolvable_goal(a2b2c1: Compiled) -> None:
+    """The kit tray must become the kit and stay in its box: no relaxed reason or count says
+    so (kitcomp.planning.reasons finds none), ENHSP's search proves it."""
+    stays = Literal(Atom("kittray-location-lbwekt", ("kit_tray_1", "empty_kit_tray_supply")))
+    model = replace(a2b2c1, problem=replace(a2b2c1.problem, goal=tuple(
+        sorted((*a2b2c1.problem.goal, stays), key=condition_key))))
     result = plan(model, formulation="faithful")
     assert result.status == "unsolvable", result.message
     assert result.message == "ENHSP: Problem unsolvable"
@@ -238,6 +222,12 @@ def test_unreachable_goal_found_before_search(tmp_path: Path, a2b2c1: Compiled) 
     result = plan_pddl(domain, problem)
     assert result.status == "unsolvable"
     assert "Unsolvable by AIBR" in result.message
+    # and why (kitcomp.planning.reasons, once the planner has said it)
+    assert result.reason is not None
+    assert ("; no plan exists: (kit-location-lbwk kit_a2b2c1 finished_kit_receiver) can never "
+            "hold") in result.message
+    assert "needs (endeffector-type-kit ?endeffector kit_a2b2c1), which no action" in (
+        result.message)
 
 
 @needs_java
@@ -300,9 +290,20 @@ def test_lifted_does_not_apply_without_parts(a2b2c1: Compiled) -> None:
 
     from kitcomp.planning.lifted import abstraction
 
-    domain = a2b2c1.domain
-    types = tuple(t for t in domain.types if t.name != "Part")
-    no_parts = Compiled(replace(domain, types=types), a2b2c1.problem)
+    def rename(t: str) -> str:
+        return "Widget" if t == "Part" else t
+
+    domain, problem = a2b2c1.domain, a2b2c1.problem
+    types = tuple(sorted((replace(t, name=rename(t.name)) for t in domain.types),
+                         key=lambda t: t.name))
+    no_parts = Compiled(replace(
+        domain, types=types,
+        predicates=tuple(replace(p, params=tuple(map(rename, p.params)))
+                         for p in domain.predicates),
+        actions=tuple(replace(a, parameters=tuple(replace(p, type=rename(p.type))
+                                                   for p in a.parameters))
+                      for a in domain.actions)),
+        replace(problem, objects=tuple(replace(o, type=rename(o.type)) for o in problem.objects)))
     with pytest.raises(PlanningError, match="needs a Part class"):
         abstraction(no_parts)
     ab = abstraction(a2b2c1)

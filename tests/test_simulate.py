@@ -10,13 +10,12 @@ from kitcomp import load_cell
 from kitcomp.execution.fmea import diagnose
 from kitcomp.execution.kinematics import Kinematics
 from kitcomp.execution.twin import scene_json, start_scene
-from kitcomp.loaders.plan import parse_step
+from kitcomp.loaders.plan import parse_step, read_cell_plan
 from kitcomp.loaders.scene import parse_scene
 from kitcomp.model.cell import Cell
 from kitcomp.model.knowledge import Knowledge
 from kitcomp.perception.checks import action_literals, run_checks
 from kitcomp.perception.evaluate import Evaluator
-from kitcomp.planning.plans import read_cell_plan
 
 from .conftest import EXAMPLE, needs_java
 

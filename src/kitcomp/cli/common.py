@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 
 import click
 
-from kitcomp.errors import KitcompError, KitcompWarning, LoadError
+from kitcomp.errors import KitcompError, KitcompWarning, LoadError, PlannerUnavailable
 
 if TYPE_CHECKING:
     from kitcomp.model.cell import Cell
@@ -68,6 +68,9 @@ def reported(func: F) -> F:
                     warnings.showwarning = _show_warning
                     return func(*args, **kwargs)
             finally:
+                from kitcomp.cli.feedback import flush_warnings
+
+                flush_warnings()  # one line per kind of warning, before any error
                 sys.stdout.flush()  # a closed pipe shows here, not as Python exits
         except BrokenPipeError:
             _silence_stdout()
@@ -76,7 +79,8 @@ def reported(func: F) -> F:
             if kwargs.get("as_json"):
                 echo_json(error_json(e))
             click.echo(f"kitcomp: {e.message()}", err=True)
-            sys.exit(EXIT_BAD_INPUT)
+            # a planner that cannot run here (no Java 17) is a planner error, not bad input
+            sys.exit(PLAN_EXIT["error"] if isinstance(e, PlannerUnavailable) else EXIT_BAD_INPUT)
         except PlannerStopped as e:
             if kwargs.get("as_json"):
                 echo_json({"error": {"kind": "planning", "file": None, "where": None,
@@ -186,10 +190,10 @@ def _file_and_place(where: str | None) -> tuple[str | None, str | None]:
     head, sep, tail = where.rpartition(":")
     if sep and tail.strip().isdigit() and Path(head).exists():
         return head, f"line {tail.strip()}"
-    for marker in (" line ", ", line ", " at "):
+    for marker in (" $", " line ", ", line ", " at "):  # " $": a JSON path in a scene
         head, sep, tail = where.partition(marker)
         if sep and Path(head).exists():
-            return head, f"{marker.strip(' ,')} {tail}".strip()
+            return head, f"{marker.strip(' ,')}{'' if marker == ' $' else ' '}{tail}".strip()
     if where.startswith(("http://", "https://", "urn:")) or " " in where:
         return None, where
     return where, None  # a file that is not there (or not yet)
@@ -203,7 +207,8 @@ def echo_json(doc: Any) -> None:
 
 
 JSON_OPTION = click.option("--json", "as_json", is_flag=True,
-                           help="Print one JSON document (docs/json.md); errors too.")
+                           help="Print one JSON document (its forms: json.md in kitcomp's docs, "
+                                "see kitcomp --help); errors too.")
 
 
 _SHOW_OTHER = warnings.showwarning
@@ -211,11 +216,12 @@ _SHOW_OTHER = warnings.showwarning
 
 def _show_warning(message: Warning | str, category: type[Warning], filename: str, lineno: int,
                   file: Any = None, line: str | None = None) -> None:
-    """kitcomp's own warnings as one line on stderr; any other warning as Python shows it."""
+    """kitcomp's own warnings as lines on stderr, grouped by where they come from (the same
+    check on many objects is one line with a count); any other warning as Python shows it."""
     if issubclass(category, KitcompWarning):
-        from kitcomp.cli.feedback import say
+        from kitcomp.cli.feedback import warning
 
-        say(f"kitcomp: warning: {message}")
+        warning(str(message), (filename, lineno))
     else:
         _SHOW_OTHER(message, category, filename, lineno, file, line)
 
@@ -246,7 +252,7 @@ GOAL_OPTION = click.option("--goal", "goal", type=click.Path(path_type=Path),
                             help="Goal instance file.")
 
 
-def load_cell_for(paths: Sequence[Path], init: Path | None, goal: Path | None,
+def command_cell(paths: Sequence[Path], init: Path | None, goal: Path | None,
                   scene: Path | None = None, trust: str = "declared") -> Cell:
     """The cell of a command's CELL... (a cell folder, or ontology files) with --init/--goal;
     `scene` (--scene) in place of its own geometry."""
@@ -297,18 +303,26 @@ def mesh_outside() -> bool:
 
 def read_scene_file(path: Path, known_classes: set[str] | None = None) -> Scene:
     """A scene.json or workstation XML file as a Scene; its warnings go to stderr (unless -q)."""
-    from kitcomp.cli.feedback import say
+    from kitcomp.cli.feedback import warning
     from kitcomp.loaders.scene import read_any_scene
 
     snapshot, warnings = read_any_scene(path, known_classes, mesh_outside=mesh_outside())
-    for warning in warnings:
-        say(f"kitcomp: warning: {warning}")
+    for said in warnings:
+        warning(said)
     return snapshot
 
 
-def planner_for(planner: str, configuration: str | None, timeout: float | None) -> Planner:
-    """A planner for the monitor and the twin: the library's default formulation."""
+def planner_for(planner: str, configuration: str | None, timeout: float | None,
+                again: bool = False) -> Planner:
+    """A planner for the monitor and the twin: the library's default formulation. `again`: one
+    that plans again and again (the monitor's re-plans), the planner's process started before
+    each request (kitcomp.planning.session)."""
     from kitcomp import planning
+
+    if again:
+        from kitcomp.planning.session import Session
+
+        return Session(planner, configuration, timeout)
 
     def run(model: Compiled) -> PlanResult:
         return planning.plan(model, planner, configuration, timeout)
@@ -320,7 +334,7 @@ def load_plan(plan_file: Path | None, model: Compiled, planner: Planner) -> list
     """The steps of `plan_file`, or of a new plan when none is given (PlannerStopped when the
     planner gives none: the command exits with the planner's status)."""
     if plan_file is not None:
-        from kitcomp.planning.plans import read_cell_plan
+        from kitcomp.loaders.plan import read_cell_plan
 
         return list(read_cell_plan(plan_file, model))
     result = planner(model)

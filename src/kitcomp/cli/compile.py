@@ -23,6 +23,7 @@ from kitcomp.cli.common import (
     split_paths,
 )
 from kitcomp.cli.feedback import done
+from kitcomp.cli.outputs import OUTPUT, in_folder, refuse_overwrite
 from kitcomp.errors import KitcompError, warn
 
 
@@ -35,7 +36,7 @@ from kitcomp.errors import KitcompError, warn
 @click.option("--keep-unseen", is_flag=True,
               help="With --init-from-scene: keep the init file's spatial facts about objects "
                    "the snapshot does not show (default: drop them, and say which).")
-@click.option("-o", "--out", "out", type=click.Path(path_type=Path), required=True,
+@click.option("-o", "--out", "out", type=OUTPUT, required=True,
               help="Folder for domain.pddl and problem.pddl.")
 @EXPLAIN_INIT_OPTION
 @TRUST_OPTION
@@ -50,7 +51,7 @@ def compile_command(paths: tuple[Path, ...], init: Path | None, goal: Path | Non
     PATHS: a cell folder (holding init.* and goal.*) and/or ontology files; without
     ontology files the shipped Kitting, SOAP and FMEA ontologies are used. With NIST's SOAP
     files, whose init and goal hold only geometry and data, the problem is derived from them
-    (--explain-init says where each fact came from; see docs/nist.md).
+    (--explain-init says where each fact came from; see nist.md in kitcomp's docs).
 
     \b
       kitcomp compile examples/a2b2c1 -o build/a2b2c1
@@ -63,6 +64,7 @@ def compile_command(paths: tuple[Path, ...], init: Path | None, goal: Path | Non
     if keep_unseen and scene is None:
         raise KitcompError("--keep-unseen goes with --init-from-scene: it keeps the init file's "
                            "facts about objects the snapshot does not show")
+    refuse_overwrite(in_folder(out, "domain.pddl", "problem.pddl"), paths, init, goal, scene)
     started = time.perf_counter()
     cell, ontologies = split_paths(paths)
     loaded = load_cell(cell, ontologies, init, goal, trust=trust, mesh_outside=mesh_outside())

@@ -17,14 +17,15 @@ from kitcomp.cli.common import (
     SCENE_OVERRIDE,
     TRUST_OPTION,
     Seconds,
+    command_cell,
     echo_json,
-    load_cell_for,
     load_plan,
     mesh_outside,
     planner_for,
     reported,
 )
-from kitcomp.cli.feedback import done, progress_shown
+from kitcomp.cli.feedback import done, progress_shown, quiet, say
+from kitcomp.cli.outputs import OUTPUT, in_folder, refuse_overwrite
 from kitcomp.cli.render import report_table
 from kitcomp.cli.report_page import report_html
 from kitcomp.errors import KitcompError, LoadError
@@ -48,7 +49,7 @@ if TYPE_CHECKING:
 @click.option("--steps", "limit", type=click.IntRange(0), help="Stop after this many steps.")
 @click.option("--timeout", type=Seconds(), default=None,
               help="Seconds the planner may run (without --plan).")
-@click.option("-o", "--out", "out", type=click.Path(path_type=Path), required=True,
+@click.option("-o", "--out", "out", type=OUTPUT, required=True,
               help="Folder for the snapshots (and plan.txt).")
 @TRUST_OPTION
 @JSON_OPTION
@@ -65,6 +66,12 @@ def simulate_command(paths: tuple[Path, ...], init: Path | None, goal: Path | No
 
     Exit status: 0 simulated, 2 bad input; without --plan, 1 when the goal is proven
     unsolvable, 4 when the planner times out, 5 when it fails.
+
+    \b
+      kitcomp simulate cell --scene cell/scenes/00-initial.json -o run
+      kitcomp simulate cell --scene cell/scenes/00-initial.json --plan plan.txt \\
+          --fail 9:drop -o run
+      kitcomp monitor cell --scenes run --plan run/plan.txt -o report
     """
     import json
 
@@ -73,7 +80,10 @@ def simulate_command(paths: tuple[Path, ...], init: Path | None, goal: Path | No
 
     if plan_file is not None and timeout is not None:
         raise KitcompError("--timeout is for the planner; with --plan nothing is planned")
-    cell = load_cell_for(paths, init, goal, scene, trust)
+    earlier = [p for p in out.iterdir() if _is_snapshot(p.name)] if out.is_dir() else []
+    refuse_overwrite([*in_folder(out, "plan.txt", "000-initial.json"), *earlier], paths, init,
+                     goal, scene, plan_file)
+    cell = command_cell(paths, init, goal, scene, trust)
     model = cell.compiled
     steps = load_plan(plan_file, model, planner_for("enhsp", None, timeout))
     fail_step, failure = _parse_fail(fail)
@@ -114,6 +124,9 @@ def _parse_fail(fail: str | None) -> tuple[int, str]:
     return int(number), kind
 
 
+#: What a monitored run writes into OUT (the world model is its own input with --resume).
+MONITOR_FILES = ("report.json", "report.txt", "report.html")
+
 #: goal reached 0; planner time-out 4 or error 5 when re-planning stopped the run; else 1.
 MONITOR_EXIT = {"goal-reached": 0, "timeout": 4, "error": 5}
 
@@ -139,7 +152,7 @@ MONITOR_EXIT = {"goal-reached": 0, "timeout": 4, "error": 5}
               help="Start a new run even with --resume, replacing the one kept in OUT.")
 @click.option("--timeout", type=Seconds(), default=60.0,
               show_default=True, help="Seconds each (re-)planning may take.")
-@click.option("-o", "--out", "out", type=click.Path(path_type=Path), required=True,
+@click.option("-o", "--out", "out", type=OUTPUT, required=True,
               help="Folder for report.json, report.txt, report.html and the world model "
                    "world.sqlite.")
 @TRUST_OPTION
@@ -163,6 +176,12 @@ def monitor_command(paths: tuple[Path, ...], init: Path | None, goal: Path | Non
     The whole plan is checked against the cell before its first step. The world model is kept
     in OUT/world.sqlite; --resume goes on with it (refused when there is none, when it is
     damaged, or when --plan names another plan: --restart starts over with that plan).
+
+    \b
+      kitcomp monitor cell --scenes cell/runs/part-dropped \\
+          --plan cell/runs/part-dropped/plan.txt --simulate -o out
+      kitcomp monitor cell --scenes snapshots -o out            # plans first
+      kitcomp monitor cell --scenes snapshots -o out --resume   # goes on where it stopped
     """
     import json
 
@@ -176,11 +195,13 @@ def monitor_command(paths: tuple[Path, ...], init: Path | None, goal: Path | Non
     if simulate and twin:
         raise KitcompError("--simulate goes with --scenes: with --twin every scene is the "
                            "twin's")
-    cell = load_cell_for(paths, init, goal, scene, trust)
+    files = _snapshot_files(scenes_dir) if scenes_dir is not None else []
+    refuse_overwrite(in_folder(out, *MONITOR_FILES), paths, init, goal, scene, plan_file, files)
+    cell = command_cell(paths, init, goal, scene, trust)
     model, knowledge = cell.compiled, cell.knowledge
-    scenes = _scenes(cell, scenes_dir, simulate)
+    scenes = _scenes(cell, files, simulate)
     classes = knowledge.class_names()
-    planner = planner_for("enhsp", None, timeout)
+    planner = planner_for("enhsp", None, timeout, again=True)  # re-plans start no process
     with progress_shown() as progress:
         if resume and not restart:
             given = load_plan(plan_file, model, planner) if plan_file is not None else None
@@ -199,25 +220,32 @@ def monitor_command(paths: tuple[Path, ...], init: Path | None, goal: Path | Non
                       "report.txt": table, "report.html": page})
     if as_json:
         echo_json(report.to_json())
-    else:
+    elif not quiet():  # -q: the table is in report.txt
         click.echo(table, nl=False)
+    say(f"kitcomp: {out / 'report.html'}: the run's report (and report.txt, report.json; the "
+        "world model in world.sqlite)")
     sys.exit(MONITOR_EXIT.get(report.status, 1))
 
 
-def _scenes(cell: Cell, scenes_dir: Path | None, simulate: bool) -> Scenes:
-    """The run's scenes: the twin's, or a folder of snapshots (then the twin's, `simulate`)."""
-    from kitcomp.execution.monitor import Snapshots
-    from kitcomp.execution.twin import Twin
-    from kitcomp.loaders.scene import read_scene
-
-    if scenes_dir is None:
-        return Twin(cell)
+def _snapshot_files(scenes_dir: Path) -> list[Path]:
+    """The snapshots (*.json) of a folder, in order; LoadError when there are none."""
     if not scenes_dir.is_dir():
         raise LoadError("not a folder of snapshots", str(scenes_dir))
     files = sorted(p for p in scenes_dir.iterdir()
                    if p.suffix == ".json" and p.name != "plan.json")
     if not files:
         raise LoadError("no snapshot (*.json) in this folder", str(scenes_dir))
+    return files
+
+
+def _scenes(cell: Cell, files: list[Path], simulate: bool) -> Scenes:
+    """The run's scenes: the twin's (no files), or the snapshots (then the twin's, `simulate`)."""
+    from kitcomp.execution.monitor import Snapshots
+    from kitcomp.execution.twin import Twin
+    from kitcomp.loaders.scene import read_scene
+
+    if not files:
+        return Twin(cell)
     classes, outside = cell.knowledge.class_names(), mesh_outside()
     snapshots = Snapshots(files, lambda f: read_scene(f, classes, mesh_outside=outside))
     if simulate:
@@ -256,16 +284,19 @@ def _step_picture(record: StepRecord, knowledge: Knowledge, classes: set[str]
 @INIT_OPTION
 @GOAL_OPTION
 @SCENE_OVERRIDE
-@click.option("-o", "--out", "out", type=click.Path(path_type=Path),
+@click.option("-o", "--out", "out", type=OUTPUT,
               help="Write the CRCL program (XML) here.")
+@click.option("--validate", is_flag=True,
+              help="Validate the program against NIST's CRCL schema (CRCLProgramInstance.xsd, "
+                   "installed with kitcomp).")
 @click.option("--schema", type=click.Path(path_type=Path),
-              help="Validate the program against this CRCL schema (CRCLProgramInstance.xsd).")
+              help="Validate the program against this CRCL schema file instead.")
 @TRUST_OPTION
 @JSON_OPTION
 @MESH_OPTION
 @reported
 def commands_command(plan_file: Path, paths: tuple[Path, ...], init: Path | None,
-                     goal: Path | None, scene: Path | None, out: Path | None,
+                     goal: Path | None, scene: Path | None, out: Path | None, validate: bool,
                      schema: Path | None, trust: str, as_json: bool) -> None:
     """Turn a plan (plan.txt or plan.json) into robot commands: a CRCL program.
 
@@ -274,18 +305,24 @@ def commands_command(plan_file: Path, paths: tuple[Path, ...], init: Path | None
     another snapshot's).
 
     \b
-      kitcomp commands plan.txt --cell examples/a2b2c1 -o program.xml
+      kitcomp commands plan.txt --cell examples/a2b2c1 -o program.xml --validate
       kitcomp commands plan.txt --cell soapInstances.owl --init init.owl --goal goal.owl
     """
     from kitcomp.execution.commands import describe, plan_commands
     from kitcomp.execution.crcl import program_xml, validate_program
     from kitcomp.fileio import write_bytes
-    from kitcomp.planning.plans import read_cell_plan
+    from kitcomp.loaders.plan import read_cell_plan
 
     if not paths and init is None and goal is None:
         raise KitcompError("give the cell: --cell FOLDER, or --cell ONTOLOGY... with --init "
                            "and --goal")
-    cell = load_cell_for(paths, init, goal, scene, trust)
+    if validate and schema is None:
+        from kitcomp.resources import data_dir
+
+        schema = data_dir("schemas") / "crcl" / "CRCLProgramInstance.xsd"
+    refuse_overwrite([out] if out is not None else [], plan_file, paths, init, goal, scene,
+                     schema)
+    cell = command_cell(paths, init, goal, scene, trust)
     steps = read_cell_plan(plan_file, cell.compiled)
     commands = plan_commands(steps, cell)
     xml = program_xml(commands)

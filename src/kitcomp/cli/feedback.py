@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Hashable, Iterator
 from contextlib import contextmanager
 from typing import Any
 
@@ -24,6 +24,7 @@ import click
 from kitcomp.progress import Progress, silent
 
 QUIET, VERBOSE, FORCE = "kitcomp.quiet", "kitcomp.verbose", "kitcomp.progress"
+_HELD = "kitcomp.held-warnings"
 
 
 def _meta() -> dict[str, Any]:
@@ -37,9 +38,32 @@ def quiet() -> bool:
 
 
 def say(message: str) -> None:
-    """An informational line on stderr, unless -q."""
+    """An informational line on stderr, unless -q (after the warnings held so far)."""
     if not quiet():
+        flush_warnings()
         click.echo(message, err=True)
+
+
+def warning(text: str, kind: Hashable | None = None) -> None:
+    """A warning about the input. -v writes each at once; otherwise the warnings of one kind
+    (`kind`: where in kitcomp they come from; by default the text) are held and said on one
+    line, the first with a count of the others, before the command's next line on stderr or
+    when it ends (`flush_warnings`)."""
+    meta = _meta()
+    if meta.get(QUIET):
+        return
+    if meta.get(VERBOSE) or click.get_current_context(silent=True) is None:
+        click.echo(f"kitcomp: warning: {text}", err=True)
+        return
+    meta.setdefault(_HELD, {}).setdefault(text if kind is None else kind, []).append(text)
+
+
+def flush_warnings() -> None:
+    """Say the held warnings, one line per kind: `kitcomp: warning: FIRST (and 3 more like it;
+    -v shows each)`."""
+    for texts in _meta().pop(_HELD, {}).values():
+        more = f" (and {len(texts) - 1} more like it; -v shows each)" if len(texts) > 1 else ""
+        click.echo(f"kitcomp: warning: {texts[0]}{more}", err=True)
 
 
 def done(message: str) -> None:
@@ -66,7 +90,8 @@ def verbosity_options() -> list[click.Option]:
 
 
 class _Lines:
-    """Phases as plain lines: `kitcomp: planning kit (3/20) 1.2 s`."""
+    """Phases as plain lines: `kitcomp: planning kit_3 (2/20) [1.2 s]`: a line when a phase
+    starts or moves on, none when it only says it is done."""
 
     def __init__(self) -> None:
         self.started = time.perf_counter()
@@ -74,7 +99,7 @@ class _Lines:
 
     def __call__(self, phase: str, done: int | None = None, total: int | None = None) -> None:
         count = f" ({done}/{total})" if done is not None and total else ""
-        if phase != self.phase or count:
+        if phase != self.phase or (count and done != total):
             self.phase = phase
             click.echo(f"kitcomp: {phase}{count} [{time.perf_counter() - self.started:.1f} s]",
                        err=True)
@@ -104,11 +129,19 @@ class _Live:
 
     def __call__(self, phase: str, done: int | None = None, total: int | None = None) -> None:
         task = self.tasks.get(phase)
-        if task is None:
+        if task is None and self._counting(total):  # the next item of one count: the same bar
+            task = self.tasks[phase] = self.current
+        elif task is None:
             self._finish_current()
             task = self.tasks[phase] = self.view.add_task(phase, total=total)
         self.current = task
-        self.view.update(task, completed=done or 0, total=total)
+        self.view.update(task, description=phase, completed=done or 0, total=total)
+
+    def _counting(self, total: int | None) -> bool:
+        """Whether the current phase counts items out of the same `total` (planning kit 3 of
+        20, then kit 4 of 20: one bar, named after the item it is at)."""
+        return (total is not None and self.current is not None
+                and self.view.tasks[self.current].total == total)
 
     def _finish_current(self) -> None:
         if self.current is not None:

@@ -17,7 +17,8 @@ from kitcomp.cli.common import (
     read_scene_file,
     reported,
 )
-from kitcomp.cli.feedback import progress_shown
+from kitcomp.cli.feedback import progress_shown, say
+from kitcomp.cli.outputs import OUTPUT, refuse_overwrite
 from kitcomp.cli.render import check_lines, diagnosis_lines, literal_text, relation_line
 
 
@@ -25,15 +26,18 @@ from kitcomp.cli.render import check_lines, diagnosis_lines, literal_text, relat
 @click.argument("scene", type=click.Path(path_type=Path))
 @click.option("--action", "action", metavar='"NAME ARG ..."',
               help="Check this ground action's preconditions (--phase pre) or effects (post).")
-@click.option("--phase", type=click.Choice(["pre", "post"]), default="pre", show_default=True)
+@click.option("--phase", type=click.Choice(["pre", "post"]), default="pre", show_default=True,
+              help="With --action: check its preconditions (pre, before the step) or its "
+                   "effects (post, after it).")
 @click.option("--predicate", "predicates", multiple=True, metavar='"NAME ARG ..."',
               help="Check this predicate (repeatable); prefix 'not ' to expect it false.")
 @click.option("--explain", is_flag=True, help="Say which relations held or failed, with gaps.")
 @JSON_OPTION
 @click.option("--ontology", "ontologies", multiple=True, type=click.Path(path_type=Path),
               help="Ontology file (repeatable; default: the shipped Kitting, SOAP and FMEA).")
-@click.option("--plot", "plot", type=click.Path(path_type=Path),
-              help="Also draw the scene to this PNG, coloured by the checks.")
+@click.option("--plot", "plot", type=OUTPUT,
+              help="Also draw the scene to this PNG, coloured by the checks (needs the plot "
+                   "extra: pip install 'kitcomp[plot]').")
 @TRUST_OPTION
 @MESH_OPTION
 @reported
@@ -62,6 +66,7 @@ def check_predicates_command(scene: Path, action: str | None, phase: str,
     from kitcomp.loaders import load_knowledge
     from kitcomp.perception.evaluate import Evaluator
 
+    refuse_overwrite([plot] if plot is not None else [], scene, ontologies)
     with progress_shown() as progress:
         progress("reading the ontologies and the scene", None, None)
         knowledge = load_knowledge(ontologies)
@@ -77,6 +82,7 @@ def check_predicates_command(scene: Path, action: str | None, phase: str,
 
         label = f"{scene.name}: {action} ({phase})" if action else scene.name
         plot_scene(snapshot, checks, plot, label)
+        say(f"kitcomp: {plot}: the scene drawn, coloured by the checks")
     spatial = [c for c in checks if c.holds is not None]
     all_hold = all(c.ok for c in spatial)
     diagnoses = diagnose(knowledge, step, phase, checks) if step is not None else []
@@ -134,7 +140,16 @@ def _checks(ev: Any, action: str | None, phase: str, predicates: tuple[str, ...]
 @MESH_OPTION
 @reported
 def relations_command(scene: Path, only: tuple[str, ...], as_json: bool) -> None:
-    """The raw layer: per-axis RCC8 relations and directions for every ordered pair."""
+    """The raw layer: per-axis RCC8 relations and directions for every ordered pair.
+
+    Each line: the two objects, the RCC8 relation of their extents along x, y and z, and the
+    direction of the first from the second on each axis (+, - or =).
+
+    \b
+      kitcomp relations scene.json
+      kitcomp relations scene.json --object part_a_1 --object kit_a2b2c1
+      kitcomp relations workstation.xml --json
+    """
     from kitcomp.perception.relations import pair_rows
 
     rows = pair_rows(read_scene_file(scene), only)

@@ -24,6 +24,7 @@ from kitcomp.cli.common import (
     split_paths,
 )
 from kitcomp.cli.feedback import progress_shown, say
+from kitcomp.cli.outputs import OUTPUT, in_folder, refuse_overwrite
 from kitcomp.cli.render import why_json, why_lines
 from kitcomp.errors import KitcompError
 
@@ -32,6 +33,7 @@ if TYPE_CHECKING:
 
     from kitcomp.model.plan import PlanResult, PlanStep
     from kitcomp.model.problem import Compiled
+    from kitcomp.pddl.names import Names
     from kitcomp.planning.justify import Link
 
 
@@ -44,9 +46,12 @@ if TYPE_CHECKING:
 @click.option("--problem", "problem_file", type=click.Path(path_type=Path),
               help="PDDL problem for --domain.")
 @click.option("--planner", default="enhsp", show_default=True,
-              help="A unified-planning oneshot engine (enhsp, enhsp-opt, ... if installed).")
+              help="kitcomp's planners: enhsp (ENHSP run directly), enhsp-opt (ENHSP, optimal), "
+                   "lpg (needs kitcomp[lpg]); or up:NAME, a unified-planning engine "
+                   "(up:tamer, up:enhsp, ... where installed).")
 @click.option("--configuration", "configuration", default=None,
-              help="Planner configuration: an ENHSP preset such as sat-hmrphj, or flags.")
+              help="Planner configuration: an ENHSP preset such as sat-hmrphj or ENHSP flags "
+                   "such as '-h hadd -s gbfs'; LPG flags; key=value pairs for up:NAME.")
 @click.option("--formulation", type=click.Choice(["lifted", "faithful"]), default="lifted",
               show_default=True,
               help="lifted: plan with interchangeable parts counted, then bind concrete parts "
@@ -62,8 +67,8 @@ if TYPE_CHECKING:
                    "default; fast, names the failed step and condition), unified-planning's, or "
                    "both (they must agree).")
 @click.option("--timeout", type=Seconds(), default=None,
-              help="Seconds the planner may run.")
-@click.option("-o", "--out", "out", type=click.Path(path_type=Path),
+              help="Seconds the planner may run (default: no limit).")
+@click.option("-o", "--out", "out", type=OUTPUT,
               help="When solved, also write plan.txt, plan.json, domain.pddl and problem.pddl "
                    "here (and the lifted-domain.pddl and lifted-problem.pddl planned on); "
                    "otherwise an earlier plan there is left alone.")
@@ -91,9 +96,12 @@ def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
       kitcomp plan --domain d.pddl --problem p.pddl
     """
     from kitcomp import planning
+    from kitcomp.planning.checking import pddl_steps
 
     if (domain_file is None) != (problem_file is None):
         raise KitcompError("--domain and --problem go together")
+    names = PLAN_FILES if domain_file is None else PLAN_FILES[:2]
+    refuse_overwrite(in_folder(out, *names), paths, init, goal, domain_file, problem_file)
     if domain_file is not None and problem_file is not None:
         if paths or init or goal:
             raise KitcompError("give either ontology files / a cell, or --domain and --problem")
@@ -105,11 +113,13 @@ def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
                                         timeout, validator=validator)  # type: ignore[arg-type]
         model = None
     else:
-        from kitcomp.perception.cell import load_cell
-
         started = time.perf_counter()
-        cell, ontologies = split_paths(paths)
-        with progress_shown() as progress:
+        # the planner's JVM starts while the cell's modules are imported and its files read
+        early = planning.starting(planner, configuration, formulation)  # type: ignore[arg-type]
+        with early, progress_shown() as progress:
+            from kitcomp.perception.cell import load_cell
+
+            cell, ontologies = split_paths(paths)
             progress("compiling", None, None)
             loaded = load_cell(cell, ontologies, init, goal, trust=trust)
             model, origins = loaded.compiled, loaded.provenance.origins
@@ -125,19 +135,53 @@ def plan_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
         times = dict(result.times)
         times["compile"] = times.get("compile", 0.0) + compile_seconds
         result = replace(result, times=times)
-    if out is not None and result.solved:
-        _write_plan(out, result, model, formulation)
     if domain_file is None:
         read = model
     why = _why(read, result) if explain_steps and read is not None else None
+    doc = result.to_json() | ({"why": why_json(*why)} if why else {})
+    pddl_names = _names(model)
+    pddl_plan = tuple(pddl_steps(result.steps, pddl_names)) if pddl_names else result.steps
+    if pddl_names is not None:
+        doc["pddl_plan"] = [s.to_json() for s in pddl_plan]
+    written = _write_plan(out, replace(result, steps=pddl_plan), doc, model, formulation) \
+        if out and result.solved else []
     if as_json:
-        echo_json(result.to_json() | ({"why": why_json(*why)} if why else {}))
+        echo_json(doc)
     else:
+        for line in _renamed(result.steps, pddl_names):
+            click.echo(line)
         click.echo(result.text(), nl=False)
         for line in why_lines(*why) if why else ():
             click.echo(line)
     say(_plan_summary(result))
+    if written:
+        say(f"kitcomp: {out}: {', '.join(p.name for p in written)} written")
     sys.exit(PLAN_EXIT[result.status])
+
+
+#: What -o OUT may hold: the plan, then (for a cell) its PDDL and the lifted PDDL planned on.
+PLAN_FILES = ("plan.txt", "plan.json", "domain.pddl", "problem.pddl", "lifted-domain.pddl",
+              "lifted-problem.pddl")
+
+
+def _names(model: Compiled | None) -> Names | None:
+    from kitcomp.pddl.names import Names
+
+    return Names(model) if model is not None else None
+
+
+def _renamed(steps: Sequence[PlanStep], names: Names | None) -> list[str]:
+    """A comment line before a printed plan whose names differ from the PDDL's: which names it
+    uses, and the PDDL's for those."""
+    if names is None:
+        return []
+    used = {a for s in steps for a in s.args}
+    renamed = [(o, p) for o, p in names.objects.renamed() if o in used]
+    renamed += [(o, p) for o, p in names.actions.renamed() if o in {s.action for s in steps}]
+    if not renamed:
+        return []
+    said = ", ".join(f"{o} is {p}" for o, p in renamed)
+    return [f"; the ontology's names; in the PDDL files (and -o OUT/plan.txt) {said}"]
 
 
 #: Options that shape compiling or planning a cell: --domain and --problem have no use for them.
@@ -172,8 +216,11 @@ def _refuse_cell_options(ctx: click.Context) -> None:
 
 def _plan_summary(result: PlanResult) -> str:
     t = result.times
-    timing = ", ".join(f"{k} {t[k]:.2f} s" for k in ("compile", "plan", "validate") if t.get(k))
+    timing = ", ".join(f"{k} {t[k]:.2f} s" for k in ("compile", "explain", "plan", "validate")
+                       if t.get(k))
     config = f" {result.configuration}" if result.configuration else ""
+    if result.reason is not None and not t.get("plan"):
+        return f"kitcomp: {result.status}: {result.message} (proven before planning; {timing})"
     if result.status == "solved":
         way = ", planned per kit" if result.strategy == "per-kit" else ""
         head = f"solved: {len(result.steps)} steps{way}, validated by {result.validator}"
@@ -184,9 +231,11 @@ def _plan_summary(result: PlanResult) -> str:
     return f"kitcomp: {head} ({result.planner}{config}; {timing})"
 
 
-def _write_plan(out: Path, result: Any, model: Any, formulation: str) -> None:
-    """plan.txt, plan.json and the PDDL, each streamed to its file as it is made; the files are
-    swapped in as one set."""
+def _write_plan(out: Path, pddl_plan: PlanResult, doc: dict[str, Any], model: Compiled | None,
+                formulation: str) -> list[Path]:
+    """plan.txt (`pddl_plan`: the plan under the PDDL's names, as the PDDL files beside it),
+    plan.json (`doc`: the ontology's names and the PDDL's, and `why` with --explain-steps) and
+    the PDDL, each streamed to its file as it is made; the files are swapped in as one set."""
     import contextlib
     import json
     from typing import TextIO
@@ -198,19 +247,19 @@ def _write_plan(out: Path, result: Any, model: Any, formulation: str) -> None:
     from kitcomp.planning.lifted import abstraction
 
     def plan_json(f: TextIO) -> None:
-        json.dump(result.to_json(), f, indent=2)
+        json.dump(doc, f, indent=2)
         f.write("\n")
 
-    def pddl(compiled: Any, prefix: str) -> dict[str, Content]:
+    def pddl(compiled: Compiled, prefix: str) -> dict[str, Content]:
         names = Names(compiled)
         return {f"{prefix}domain.pddl": lambda f: write_domain(compiled.domain, f, names),
                 f"{prefix}problem.pddl": lambda f: write_problem(compiled.problem, f, names)}
 
-    files: dict[str, Content] = {"plan.txt": result.write_text, "plan.json": plan_json}
+    files: dict[str, Content] = {"plan.txt": pddl_plan.write_text, "plan.json": plan_json}
     if model is not None:
         files.update(pddl(model, ""))
         # no lifted files when counting does not apply: the faithful problem was planned
         with contextlib.suppress(PlanningError):
             if formulation == "lifted":
                 files.update(pddl(abstraction(model).lifted, "lifted-"))
-    write_texts(out, files)
+    return write_texts(out, files)

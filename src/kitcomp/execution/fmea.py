@@ -8,7 +8,7 @@ from typing import Any
 from kitcomp.model.fmea import FailureMode
 from kitcomp.model.knowledge import Knowledge
 from kitcomp.model.plan import PlanStep
-from kitcomp.model.soap import Atom
+from kitcomp.model.semantics import ground_step
 from kitcomp.perception.checks import Check
 
 Revealed = frozenset[tuple[str, tuple[str, ...], bool]]
@@ -19,7 +19,7 @@ class Diagnosis:
     """A failure mode that the failed checks reveal, with its remedy bound to the action."""
 
     mode: FailureMode
-    remedy: tuple[Atom, ...]
+    remedy: tuple[PlanStep, ...]
 
     def to_json(self) -> dict[str, Any]:
         """The JSON form used by `kitcomp check-predicates --json`."""
@@ -29,7 +29,7 @@ class Diagnosis:
             "description": m.description, "causes": list(m.causes), "effects": list(m.effects),
             "severity": m.severity, "occurrence": m.occurrence, "detection": m.detection,
             "rpn": m.rpn,
-            "remedy": [{"action": s.predicate, "args": list(s.args)} for s in self.remedy],
+            "remedy": [s.to_json() for s in self.remedy],
         }
 
 
@@ -40,8 +40,8 @@ def diagnose(knowledge: Knowledge, step: PlanStep, phase: str,
     When one revealed mode's literals include another's, only the more specific one is kept
     (a tray still held explains "not on the table" better than "dropped" does).
     """
-    action = knowledge.domain.action(step.action)
-    binding = {p.name: a for p, a in zip(action.parameters, step.args, strict=True)}
+    grounded = ground_step(knowledge.domain, step)
+    action, binding = grounded.action, grounded.binding
     failed = {(c.predicate, c.args, c.expected) for c in checks if not c.ok}
     matched: list[tuple[FailureMode, Revealed]] = []
     for mode in knowledge.failure_modes_of(action.name, phase):

@@ -30,7 +30,7 @@ def read_instances(graph: Graph) -> Instances:
                 classes.add((short(s), short(o)))
                 iris.add((short(s), s))
         elif not p.startswith(_SKIPPED):
-            value = str(o.value) if isinstance(o, Lit) else short(o)
+            value = (o.lexical or str(o.value)) if isinstance(o, Lit) else short(o)
             if isinstance(o, Lit) or not is_blank(o):
                 links.add((short(p), short(s), value))
     return Instances(graph.source, tuple(sorted(classes)), tuple(sorted(links)),

@@ -13,6 +13,9 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Literal, TextIO
 
+from kitcomp.model.reason import Reason
+from kitcomp.model.text import PLAIN, Naming, sexp
+
 Status = Literal["solved", "unsolvable", "timeout", "error"]
 #: The one status enum of plans and monitored runs (docs/json.md). A plan is "solved",
 #: "unsolvable", "timeout" or "error"; a run ends "goal-reached", "goal-not-reached" (the plan
@@ -22,6 +25,7 @@ Status = Literal["solved", "unsolvable", "timeout", "error"]
 RunStatus = Literal["solved", "unsolvable", "timeout", "error", "goal-reached",
                     "goal-not-reached", "failed", "waiting"]
 STATUSES: tuple[Status, ...] = ("solved", "unsolvable", "timeout", "error")
+_NOT_A_STEP = 'not a plan step: expected {"action": name, "args": [names]}'
 TIME_KEYS = ("compile", "plan", "validate")
 
 
@@ -37,13 +41,26 @@ class PlanStep:
             raise ValueError("a plan step needs an action name")
         object.__setattr__(self, "args", tuple(self.args))
 
-    def text(self) -> str:
+    def text(self, names: Naming = PLAIN) -> str:
         """The step as PDDL prints it: `(take-part robot_1 part_a_1 ...)`."""
-        return f"({' '.join((self.action, *self.args))})"
+        return sexp(names.action(self.action), map(names.arg, self.args))
 
     def to_json(self) -> dict[str, object]:
-        """`{"action": ..., "args": [...]}`."""
+        """`{"action": ..., "args": [...]}`: the one JSON form of a step (plan.json, the
+        monitor's report and its stored runs)."""
         return {"action": self.action, "args": list(self.args)}
+
+    @classmethod
+    def from_json(cls, doc: object) -> PlanStep:
+        """The step `to_json` wrote (other keys of `doc` are left alone); ValueError when
+        `doc` is none."""
+        if not isinstance(doc, dict):
+            raise ValueError(_NOT_A_STEP)
+        action, args = doc.get("action"), doc.get("args")
+        if not isinstance(action, str) or not action or not isinstance(args, list) or not all(
+                isinstance(a, str) and a for a in args):
+            raise ValueError(_NOT_A_STEP)
+        return cls(action, tuple(args))
 
 
 @dataclass(frozen=True)
@@ -54,6 +71,8 @@ class PlanResult:
     seconds (read-only). `configuration` is the planner configuration that was run. `validator`
     names the validator that checked the plan ("kitcomp", "unified-planning" or "both"), and
     `strategy` how the problem was planned ("whole", or "per-kit": one kit after the other).
+    `reason` says why an "unsolvable" problem has no plan, when a reason was found
+    (kitcomp.planning.reasons).
     """
 
     status: Status
@@ -64,10 +83,13 @@ class PlanResult:
     message: str = ""
     validator: str = ""
     strategy: str = "whole"
+    reason: Reason | None = None
 
     def __post_init__(self) -> None:
         if self.status not in STATUSES:
             raise ValueError(f"unknown plan status {self.status!r}")
+        if self.reason is not None and self.status != "unsolvable":
+            raise ValueError(f"a {self.status} result carries no reason for being unsolvable")
         object.__setattr__(self, "steps", tuple(self.steps))
         if self.status != "solved" and self.steps:
             raise ValueError(f"a {self.status} result carries no plan")
@@ -99,8 +121,8 @@ class PlanResult:
 
     def to_json(self) -> dict[str, object]:
         """A JSON-ready dict: status, plan (steps as {action, args}), planner, configuration,
-        strategy, validator, times (seconds, with their "total") and message: the contract of
-        schemas/plan.schema.json (docs/json.md)."""
+        strategy, validator, times (seconds, with their "total"), message and reason (why it is
+        unsolvable, as data, or null): the contract of schemas/plan.schema.json (docs/json.md)."""
         times = {key: round(value, 6) for key, value in self.times.items()}
         times["total"] = round(sum(self.times.values()), 6)
         return {
@@ -112,4 +134,5 @@ class PlanResult:
             "validator": self.validator,
             "times": times,
             "message": self.message,
+            "reason": self.reason.to_json() if self.reason is not None else None,
         }

@@ -6,7 +6,9 @@ and assign by a number). Preconditions and goals are conjunctions; anything else
 conditional effects, arithmetic) is refused with a LoadError naming the construct.
 
 Names stay as the text spells them; a type of `object` (or none) is "object". Numeric values the
-init does not give stay absent: the model has no value for them.
+init does not give stay absent: the model has no value for them. Keywords are read in any letter
+case (`DEFINE`, `:ACTION`), as PDDL has them (`normal_case`). What the problem names is checked
+against what its domain declares (kitcomp.pddl.declared): an error names the line.
 
     >>> from kitcomp.pddl.read import read_pddl
     >>> model = read_pddl(domain_text, problem_text)           # doctest: +SKIP
@@ -16,7 +18,12 @@ init does not give stay absent: the model has no value for them.
 
 from __future__ import annotations
 
+import hashlib
+import os
+import re
+import threading
 from collections.abc import Iterator
+from pathlib import Path
 from typing import Any
 
 from kitcomp.errors import LoadError
@@ -39,9 +46,38 @@ from kitcomp.model import (
     PredicateDef,
     Problem,
 )
+from kitcomp.model.numbers import Number, exact, shown, unholdable
 from kitcomp.model.soap import condition_key, effect_key
+from kitcomp.pddl.declared import check_domain, check_problem
+from kitcomp.resources import cache_folder
 
 OBJECT = "object"
+#: Words that are PDDL keywords right after an opening parenthesis.
+_OPENING = ("define", "domain", "problem", "and", "or", "not", "imply", "exists", "forall",
+            "when", "either", "increase", "decrease", "assign", "scale-up", "scale-down",
+            "minimize", "maximize")
+_KEYWORD = re.compile(r"(?<=\()(\s*)(" + "|".join(_OPENING) + r")(?![\w-])"
+                      r"|:[a-z][\w-]*|(?<=\s-\s)(?:object|number)(?![\w-])",
+                      re.IGNORECASE | re.ASCII)
+#: A keyword with an upper-case letter in it: only then is there anything to lower-case.
+_UPPER_KEYWORD = re.compile(r"\(\s*(?=[a-z-]*[A-Z])(?i:" + "|".join(_OPENING) + r")(?![\w-])"
+                            r"|:(?=[\w-]*[A-Z])[a-zA-Z][\w-]*"
+                            r"|\s-\s(?=[a-z]*[A-Z])(?i:object|number)(?![\w-])", re.ASCII)
+
+
+class Unsupported(LoadError):
+    """PDDL that is well formed but uses a construct outside the subset kitcomp reads."""
+
+
+def normal_case(text: str) -> str:
+    """`text` with its keywords in lower case (`(DEFINE (DOMAIN k)` -> `(define (domain k)`),
+    names as they are; every line and column stays where it was. (A keyword in a comment is
+    lower-cased too: a comment says nothing to a reader.)"""
+    return _KEYWORD.sub(_lower, text) if _UPPER_KEYWORD.search(text) else text
+
+
+def _lower(found: re.Match[str]) -> str:
+    return found.group(0).lower()
 
 
 def _fail(what: str, where: str) -> LoadError:
@@ -77,13 +113,59 @@ def read_pddl(domain_text: str, problem_text: str, *, domain_where: str = "domai
               problem_where: str = "problem.pddl") -> Compiled:
     """The model of a PDDL domain and problem; LoadError (file, line, what) when they cannot be
     read or use a construct outside the subset."""
-    from pddl.parser.domain import DomainParser
-    from pddl.parser.problem import ProblemParser
+    domain_text, problem_text = normal_case(domain_text), normal_case(problem_text)
+    domain = _domain(_parse(_parser("domain"), domain_text, domain_where), domain_text,
+                     domain_where)
+    problem = _problem(_parse(_parser("problem"), problem_text, problem_where), domain,
+                       problem_text, problem_where)
+    try:
+        return Compiled(domain, problem)
+    except ValueError as e:  # the problem uses what its domain does not declare
+        raise _fail(str(e), problem_where) from None
 
-    domain = _domain(_parse(DomainParser(), domain_text, domain_where), domain_where)
-    problem = _problem(_parse(ProblemParser(), problem_text, problem_where), domain,
-                       problem_where)
-    return Compiled(domain, problem)
+
+def _parser(start: str) -> Any:
+    """The `pddl` package's parser of a domain or a problem (its grammar, LALR, with a new
+    transformer of its own), as its `parse` method. The grammar's analysis, a tenth of a second
+    to make, is kept in kitcomp's cache folder and read back in milliseconds."""
+    from lark import Lark
+    from pddl.parser import GRAMMAR_FILE, PARSERS_DIRECTORY
+    from pddl.parser.domain import DomainTransformer
+    from pddl.parser.problem import ProblemTransformer
+
+    grammar = GRAMMAR_FILE.read_text(encoding="utf-8")
+    transformer = DomainTransformer() if start == "domain" else ProblemTransformer()
+    options: dict[str, Any] = {"parser": "lalr", "import_paths": [PARSERS_DIRECTORY],
+                               "start": start, "transformer": transformer}
+    kept = _grammar_file(grammar, start)
+    if kept is None or kept.is_file():
+        return Lark(grammar, cache=str(kept) if kept else False, **options).parse
+    made = kept.with_name(f"{kept.name}.{os.getpid()}.{threading.get_ident()}.tmp")
+    parser = Lark(grammar, cache=str(made), **options)
+    try:
+        os.replace(made, kept)  # whole or not at all: another process may be reading it
+    except OSError:
+        made.unlink(missing_ok=True)
+    return parser.parse
+
+
+def _grammar_file(grammar: str, start: str) -> Path | None:
+    """Where the grammar's analysis is kept (None: nowhere), named by what it depends on."""
+    import sys
+
+    import lark
+    import pddl
+
+    folder = cache_folder()
+    if folder is None:
+        return None
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return None
+    key = hashlib.sha256(repr((grammar, start, lark.__version__, pddl.__version__,
+                               sys.version_info[:2])).encode()).hexdigest()[:20]
+    return folder / f"pddl-{start}-{key}.lark"
 
 
 # ------------------------------------------------------------------------------------- domain
@@ -92,7 +174,8 @@ def read_pddl(domain_text: str, problem_text: str, *, domain_where: str = "domai
 def _type_of(term: Any, where: str) -> str:
     tags = sorted(str(t) for t in term.type_tags)
     if len(tags) > 1:
-        raise _fail(f"{term.name} is of more than one type ({' '.join(tags)}); use one", where)
+        raise Unsupported(f"{term.name} is of more than one type ({' '.join(tags)}); use one",
+                          where)
     return tags[0] if tags else OBJECT
 
 
@@ -106,9 +189,10 @@ def _types(parsed: Any) -> tuple[KittingClass, ...]:
     return tuple(sorted(classes, key=lambda c: c.name))
 
 
-def _domain(parsed: Any, where: str) -> Domain:
+def _domain(parsed: Any, text: str, where: str) -> Domain:
     if parsed.constants:
-        raise _fail("domain constants are not supported; declare them as problem objects", where)
+        raise Unsupported("domain constants are not supported; declare them as problem objects",
+                          where)
     predicates = sorted(
         (PredicateDef(str(p.name), tuple(_type_of(t, where) for t in p.terms))
          for p in parsed.predicates), key=lambda p: p.name)
@@ -116,8 +200,10 @@ def _domain(parsed: Any, where: str) -> Domain:
         (FunctionDef(str(f.name), tuple(_type_of(t, where) for t in f.terms))
          for f in parsed.functions), key=lambda f: f.name)
     actions = sorted((_action(a, where) for a in parsed.actions), key=lambda a: a.name)
+    types = _types(parsed)
+    check_domain(types, predicates, functions, actions, text, where)
     try:
-        return Domain(str(parsed.name), _types(parsed), tuple(predicates), tuple(functions),
+        return Domain(str(parsed.name), types, tuple(predicates), tuple(functions),
                       tuple(actions))
     except ValueError as e:
         raise _fail(str(e), where) from None
@@ -165,11 +251,23 @@ def _numeric(expr: Any, where: str) -> Numeric:
     from pddl.logic.functions import NumericFunction, NumericValue
 
     if isinstance(expr, NumericValue):
-        return float(expr.value)
+        return _number(expr.value, where)
     if isinstance(expr, NumericFunction):
         return FunctionTerm(str(expr.name), tuple(_name(t) for t in expr.terms))
-    raise _fail(f"unsupported numeric expression {expr}: kitcomp reads function terms and "
-                "numbers only", where)
+    raise Unsupported(f"unsupported numeric expression {expr}: kitcomp reads function terms "
+                      "and numbers only", where)
+
+
+def _number(value: Any, where: str) -> Number:
+    """A number of the text, exactly; LoadError for one a planner cannot hold as written."""
+    try:
+        found = exact(value)
+    except ValueError as e:
+        raise _fail(str(e), where) from None
+    wrong = unholdable(found)
+    if wrong:
+        raise _fail(f"the number {shown(str(value))} {wrong}", where)
+    return found
 
 
 def _comparator(formula: Any) -> str | None:
@@ -195,8 +293,8 @@ def _conditions(formula: Any, where: str) -> Iterator[Condition]:
             continue
         comparator = _comparator(item)
         if comparator is None or len(item.operands) != 2:
-            raise _fail(f"unsupported condition {item}: kitcomp reads conjunctions of literals "
-                        "and comparisons", where)
+            raise Unsupported(f"unsupported condition {item}: kitcomp reads conjunctions of "
+                              "literals and comparisons", where)
         yield Comparison(comparator, _numeric(item.operands[0], where),
                          _numeric(item.operands[1], where))
 
@@ -217,23 +315,23 @@ def _effects(formula: Any, where: str) -> Iterator[EffectItem]:
         elif type(item) in updates:
             target, value = (_numeric(o, where) for o in item.operands)
             if not isinstance(target, FunctionTerm) or isinstance(value, FunctionTerm):
-                raise _fail(f"unsupported numeric effect {item}: kitcomp reads a function "
-                            "term changed by a number", where)
+                raise Unsupported(f"unsupported numeric effect {item}: kitcomp reads a "
+                                  "function term changed by a number", where)
             yield NumericEffect(updates[type(item)], target, value)
         else:
-            raise _fail(f"unsupported effect {item}: kitcomp reads literals and numeric "
-                        "updates", where)
+            raise Unsupported(f"unsupported effect {item}: kitcomp reads literals and "
+                              "numeric updates", where)
 
 
 # ------------------------------------------------------------------------------------- problem
 
 
-def _problem(parsed: Any, domain: Domain, where: str) -> Problem:
+def _problem(parsed: Any, domain: Domain, text: str, where: str) -> Problem:
     from pddl.logic.functions import EqualTo, NumericFunction, NumericValue
 
     objects = sorted(KittingObject(str(o.name), _type_of(o, where), "") for o in parsed.objects)
     atoms: set[Atom] = set()
-    values: dict[FunctionTerm, float] = {}
+    values: dict[FunctionTerm, Number] = {}
     for fact in parsed.init:
         atom = _atom(fact)
         if atom is not None:
@@ -242,10 +340,11 @@ def _problem(parsed: Any, domain: Domain, where: str) -> Problem:
               and isinstance(fact.operands[1], NumericValue)):
             term = _numeric(fact.operands[0], where)
             assert isinstance(term, FunctionTerm)
-            values[term] = float(fact.operands[1].value)
+            values[term] = _number(fact.operands[1].value, where)
         else:
-            raise _fail(f"unsupported initial fact {fact}", where)
+            raise Unsupported(f"unsupported initial fact {fact}", where)
     goal = tuple(sorted(set(_conditions(parsed.goal, f"{where}: goal")), key=condition_key))
+    check_problem(domain, objects, atoms, values, goal, text, where)
     domain_name = str(parsed.domain_name) if parsed.domain_name is not None else domain.name
     try:
         return Problem(str(parsed.name), domain_name, tuple(_unique(objects, where)),

@@ -25,6 +25,7 @@ from kitcomp.model.cell import Cell, CellFiles, Provenance
 from kitcomp.model.derivation import Instances, Origin
 from kitcomp.model.kitting import KittingObject
 from kitcomp.model.knowledge import Knowledge
+from kitcomp.model.numbers import Number
 from kitcomp.model.problem import Compiled, Problem
 from kitcomp.model.scene import Scene
 from kitcomp.model.soap import Atom, Comparison, FunctionTerm, Literal, condition_key
@@ -134,7 +135,7 @@ def _stated_and_derived(files: CellFiles, stated: Problem,
     derived = _rules(files, types, {"init": seen | kept | others, "goal": goal_facts})
     values, wrong_values = _values(dict(stated.values), derived.values, trust)
     _warn(init.source, [a.text() for a in wrong]
-          + [f"(= {t.text()} {_number(v)})" for t, v in wrong_values], trust)
+          + [t.equals_text(v) for t, v in wrong_values], trust)
     facts = seen | kept | others | derived.facts
     origins = [Origin(a.text(), f"geometry of {init.source}: its spatial definition holds")
                for a in sorted(seen - stated_spatial)]
@@ -146,8 +147,8 @@ def _stated_and_derived(files: CellFiles, stated: Problem,
     return problem, origins
 
 
-def _values(stated: dict[FunctionTerm, float], derived: Mapping[FunctionTerm, float],
-            trust: str) -> tuple[dict[FunctionTerm, float], list[tuple[FunctionTerm, float]]]:
+def _values(stated: dict[FunctionTerm, Number], derived: Mapping[FunctionTerm, Number],
+            trust: str) -> tuple[dict[FunctionTerm, Number], list[tuple[FunctionTerm, Number]]]:
     """The values: stated ones and derived ones; where both are given and differ, `trust`
     decides. Also the stated values the derivation contradicts."""
     out = dict(stated)
@@ -165,12 +166,8 @@ def _values(stated: dict[FunctionTerm, float], derived: Mapping[FunctionTerm, fl
 def _said(stated: Problem) -> set[str]:
     """The items the files state, as derived items are written (those need no origin)."""
     return ({a.text() for a in stated.init}
-            | {f"(= {t.text()} {_number(v)})" for t, v in stated.values}
+            | {t.equals_text(v) for t, v in stated.values}
             | {f"goal {g.text()}" for g in stated.goal})
-
-
-def _number(value: float) -> str:
-    return f"{value:g}"
 
 
 def _warn(source: str, wrong: list[str], trust: str) -> None:

@@ -41,8 +41,10 @@ from kitcomp.model import (
     Problem,
 )
 from kitcomp.model.kitting import natural_key
+from kitcomp.model.numbers import Number
+from kitcomp.model.semantics import GroundStep, Semantics
 from kitcomp.model.soap import condition_key, effect_key
-from kitcomp.model.state import State, applicable, apply
+from kitcomp.model.state import State
 from kitcomp.model.vocabulary import PART
 
 SIZE_FUNCTION = "group-size"
@@ -165,20 +167,20 @@ def _lifted_action(a: Action, counted: dict[str, str], part_param: dict[str, int
     for c in a.precondition:
         if isinstance(c, Literal) and c.atom.predicate in counted:
             if c.positive:
-                pre.append(Comparison(">=", _count(c.atom, counted), 1.0))
+                pre.append(Comparison(">=", _count(c.atom, counted), 1))
             elif part_var is not None:
                 pre.append(Comparison("<", _count(c.atom, counted),
                                       FunctionTerm(size, (part_var,))))
             else:
-                pre.append(Comparison("<", _count(c.atom, counted), 1.0))
+                pre.append(Comparison("<", _count(c.atom, counted), 1))
         else:
             pre.append(c)
     held = {c.atom for c in a.precondition if isinstance(c, Literal) and c.positive}
-    pre += [Comparison(">=", _count(e.atom, counted), 1.0) for e in a.effect
+    pre += [Comparison(">=", _count(e.atom, counted), 1) for e in a.effect
             if isinstance(e, Literal) and not e.positive and e.atom.predicate in counted
             and e.atom not in held]
     effect: list[EffectItem] = [
-        NumericEffect("increase" if e.positive else "decrease", _count(e.atom, counted), 1.0)
+        NumericEffect("increase" if e.positive else "decrease", _count(e.atom, counted), 1)
         if isinstance(e, Literal) and e.atom.predicate in counted else e for e in a.effect]
     return Action(a.name, a.parameters, tuple(sorted(set(pre), key=condition_key)),
                   tuple(sorted(set(effect), key=effect_key)), a.iri, a.comment)
@@ -197,14 +199,13 @@ def _lifted_problem(model: Compiled, groups: dict[str, tuple[str, ...]],
             counts[FunctionTerm(counted[atom.predicate], args)] += 1
         else:
             plain.add(Atom(atom.predicate, args))
-    values: dict[FunctionTerm, float] = dict(problem.values)
+    values: dict[FunctionTerm, Number] = dict(problem.values)
     for predicate, function in counted.items():
         for args in _ground_args(model.domain, kept, model.domain.predicate(predicate).params):
-            values[FunctionTerm(function, args)] = float(counts.get(FunctionTerm(function, args),
-                                                                    0))
+            values[FunctionTerm(function, args)] = counts.get(FunctionTerm(function, args), 0)
     if size is not None:
         for token, members in groups.items():
-            values[FunctionTerm(size, (token,))] = float(len(members))
+            values[FunctionTerm(size, (token,))] = len(members)
     goal = tuple(_lifted_goal(g, token_of, counted) for g in problem.goal)
     return replace(problem, objects=tuple(kept), init=tuple(sorted(plain)),
                    values=tuple(sorted(values.items())), goal=goal)
@@ -223,7 +224,7 @@ def _lifted_goal(g: Literal | Comparison, token_of: dict[str, str],
     atom = Atom(g.atom.predicate, tuple(token_of.get(a, a) for a in g.atom.args))
     if atom.predicate not in counted:
         return Literal(atom, g.positive)
-    return Comparison(">=" if g.positive else "<", _count(atom, counted), 1.0)
+    return Comparison(">=" if g.positive else "<", _count(atom, counted), 1)
 
 
 # ------------------------------------------------------------------------------------- binding
@@ -233,22 +234,25 @@ class BindError(Exception):
     """A lifted step has no concrete part that makes it applicable."""
 
 
-def bind(ab: Abstraction, steps: Sequence[PlanStep], state: State) -> list[PlanStep]:
-    """Concrete steps for lifted steps (tokens for parts); `state` is advanced along the way."""
+def bind(ab: Abstraction, steps: Sequence[PlanStep], state: State | None = None
+         ) -> list[PlanStep]:
+    """Concrete steps for lifted steps (tokens for parts), followed from `state` (the faithful
+    problem's init)."""
     domain = ab.model.domain
+    semantics = Semantics(domain)
+    state = state if state is not None else State.initial(ab.model.problem)
     bound: list[PlanStep] = []
     # where the last member bound by each action (and token) was: parts move through a group in
     # order, so the next applicable one is usually right after it
     last: dict[tuple[str, str], int] = {}
     for i, step in enumerate(steps, start=1):
         action = domain.action(step.action)
-        variables = [p.name for p in action.parameters]
         position = ab.part_param.get(step.action)
         for k, concrete in _candidates(ab, step, position, last):
-            binding = dict(zip(variables, concrete, strict=True))
-            if applicable(state, action, binding):
-                apply(state, action, binding)
-                bound.append(PlanStep(step.action, concrete))
+            g = GroundStep(PlanStep(step.action, concrete), action)
+            if semantics.applies(state, g):
+                state = semantics.successor(state, g)
+                bound.append(g.step)
                 if position is not None:
                     last[(step.action, step.args[position])] = k
                 break

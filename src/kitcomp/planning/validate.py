@@ -2,10 +2,17 @@
 
 It reads the PDDL (kitcomp.pddl.read, the `pddl` package's parser), grounds each step's action
 with the step's objects, checks the step's precondition in the state the plan has reached, applies
-the effects, and checks the goal after the last step. It is written apart from the planner, the
-lifted binder and the execution monitor and shares none of their code, so that a plan they agree
-on is checked by something else: the test suite shows it agreeing with unified-planning's
-SequentialPlanValidator on every plan the tests make, and on broken ones.
+the effects, and checks the goal after the last step.
+
+It is a second implementation of the step semantics on purpose. Everything else (the monitor, the
+lifted binder, the per-kit planning, the explanations, the cell model) decides whether a step
+applies through the one semantics, kitcomp.model.semantics; this validator shares none of that
+code (only the model's values, and their text for messages), works on the PDDL text as a planner
+reads it (lower-case names, its own tuples of strings for facts), so that a plan they agree on is
+checked by something else. tests/test_semantics.py runs both on every example cell, on random
+plans and on those plans broken at random, and sees them agree on the verdict, the failing step
+and the reason; tests/test_validate.py shows this validator agreeing with unified-planning's
+SequentialPlanValidator.
 
 Semantics, as PDDL 2.1 and unified-planning have them:
 
@@ -18,6 +25,8 @@ Semantics, as PDDL 2.1 and unified-planning have them:
 * a numeric value the init does not define is undefined: a comparison on it is false (PDDL's
   rule), and increasing or decreasing it is an error. unified-planning refuses such problems
   outright; this validator checks them.
+
+Numbers are exact rationals (kitcomp.model.numbers), as PDDL means them: 0.1 + 0.1 + 0.1 is 0.3.
 
 Names are compared case-insensitively, as PDDL has them; messages use the plan's and the domain's
 spelling: `step 12 (take-part robot_1 part_a_1 ...): precondition (found-part part_a_1
@@ -33,6 +42,7 @@ from dataclasses import dataclass
 
 from kitcomp.model import (
     Action,
+    Atom,
     Comparison,
     Compiled,
     FunctionTerm,
@@ -41,20 +51,16 @@ from kitcomp.model import (
     NumericEffect,
     PlanStep,
 )
+from kitcomp.model.numbers import Number
 from kitcomp.pddl.names import Names
-from kitcomp.pddl.plans import RawStep
 
 OBJECT = "object"
 
 _Key = tuple[str, ...]                      # (predicate or function, object, ...), lower case
 _Spec = tuple[str, tuple[int, ...]]         # name, and the parameter each argument takes
-_Side = float | _Spec
-_COMPARE: dict[str, Callable[[float, float], bool]] = {
+_Side = Number | _Spec
+_COMPARE: dict[str, Callable[[Number, Number], bool]] = {
     "<": operator.lt, "<=": operator.le, "=": operator.eq, ">=": operator.ge, ">": operator.gt}
-
-
-def _number(value: float) -> str:
-    return str(int(value)) if float(value).is_integer() else repr(float(value))
 
 
 @dataclass(frozen=True)
@@ -77,7 +83,7 @@ class _Schema:
     pre: tuple[_Condition, ...]
     delete: tuple[_Spec, ...]
     add: tuple[_Spec, ...]
-    updates: tuple[tuple[str, _Spec, float], ...]
+    updates: tuple[tuple[str, _Spec, Number], ...]
 
 
 def _spec(name: str, args: Sequence[str], positions: dict[str, int]) -> _Spec:
@@ -87,7 +93,7 @@ def _spec(name: str, args: Sequence[str], positions: dict[str, int]) -> _Spec:
 def _side(side: Numeric, positions: dict[str, int]) -> _Side:
     if isinstance(side, FunctionTerm):
         return _spec(side.function, side.args, positions)
-    return float(side)
+    return side
 
 
 def _compile(action: Action) -> _Schema:
@@ -96,7 +102,7 @@ def _compile(action: Action) -> _Schema:
     for c in action.precondition:
         if isinstance(c, Literal):
             pre.append(_Condition("", _spec(c.atom.predicate, c.atom.args, positions),
-                                  c.positive, 0.0, 0.0))
+                                  c.positive, 0, 0))
         else:
             pre.append(_Condition(c.comparator, None, True, _side(c.left, positions),
                                   _side(c.right, positions)))
@@ -129,7 +135,7 @@ class _Simulator:
         self.schemas = {a.name.lower(): _compile(a) for a in domain.actions}
         self.atoms: set[_Key] = {(a.predicate.lower(), *(x.lower() for x in a.args))
                                  for a in problem.init}
-        self.values: dict[_Key, float] = {
+        self.values: dict[_Key, Number] = {
             (t.function.lower(), *(x.lower() for x in t.args)): v for t, v in problem.values}
         self._subtype: dict[tuple[str, str], bool] = {}
 
@@ -147,8 +153,8 @@ class _Simulator:
 
     # -- conditions
 
-    def value(self, side: _Side, args: tuple[str, ...]) -> float | None:
-        if isinstance(side, float):
+    def value(self, side: _Side, args: tuple[str, ...]) -> Number | None:
+        if not isinstance(side, tuple):
             return side
         return self.values.get(_ground(side, args))
 
@@ -161,24 +167,25 @@ class _Simulator:
     def text(self, c: _Condition, args: tuple[str, ...]) -> str:
         """The ground condition as PDDL, with the values a comparison saw."""
         if c.literal is not None:
-            atom = f"({' '.join(self._names(_ground(c.literal, args)))})"
-            return atom if c.positive else f"(not {atom})"
-        sides = [self._side_text(s, args) for s in (c.left, c.right)]
-        seen = [f"{text} is {self._value_text(s, args)}" for s, text in zip(
-            (c.left, c.right), sides, strict=True) if not isinstance(s, float)]
-        return f"({c.comparator} {sides[0]} {sides[1]}) [{', '.join(seen)}]"
+            key = _ground(c.literal, args)
+            return Literal(Atom(key[0], self._names(key)), c.positive).text()
+        seen: dict[FunctionTerm, Number | None] = {}
+        sides: list[Numeric] = []
+        for side in (c.left, c.right):
+            if not isinstance(side, tuple):
+                sides.append(side)
+                continue
+            term = self._term(side, args)
+            seen[term] = self.value(side, args)
+            sides.append(term)
+        return Comparison(c.comparator, sides[0], sides[1]).seen_text(seen.__getitem__)
 
-    def _names(self, key: _Key) -> list[str]:
-        return [key[0], *(self.spelling.get(x, x) for x in key[1:])]
+    def _names(self, key: _Key) -> tuple[str, ...]:
+        return tuple(self.spelling.get(x, x) for x in key[1:])
 
-    def _side_text(self, side: _Side, args: tuple[str, ...]) -> str:
-        if isinstance(side, float):
-            return _number(side)
-        return f"({' '.join(self._names(_ground(side, args)))})"
-
-    def _value_text(self, side: _Side, args: tuple[str, ...]) -> str:
-        value = self.value(side, args)
-        return "undefined" if value is None else _number(value)
+    def _term(self, spec: _Spec, args: tuple[str, ...]) -> FunctionTerm:
+        key = _ground(spec, args)
+        return FunctionTerm(key[0], self._names(key))
 
     # -- steps
 
@@ -202,22 +209,22 @@ class _Simulator:
 
     def apply(self, schema: _Schema, args: tuple[str, ...]) -> str | None:
         """Apply the effects (precondition already checked); why not, or None."""
-        new: dict[_Key, float] = {}
+        new: dict[_Key, Number] = {}
         assigned: set[_Key] = set()
         for update, spec, amount in schema.updates:
             key = _ground(spec, args)
             if update == "assign":
                 if key in new and (key not in assigned or new[key] != amount):
-                    return f"conflicting effects on {self._side_text(spec, args)}"
+                    return f"conflicting effects on {self._term(spec, args).text()}"
                 assigned.add(key)
                 new[key] = amount
                 continue
             if key in assigned:
-                return f"conflicting effects on {self._side_text(spec, args)}"
+                return f"conflicting effects on {self._term(spec, args).text()}"
             old = new.get(key, self.values.get(key))
             if old is None:
-                return (f"({update} {self._side_text(spec, args)} {_number(amount)}) changes an "
-                        "undefined value")
+                effect = NumericEffect(update, self._term(spec, args), amount)
+                return f"{effect.text()} changes an undefined value"
             new[key] = old + amount if update == "increase" else old - amount
         self.atoms.difference_update(_ground(s, args) for s in schema.delete)
         self.atoms.update(_ground(s, args) for s in schema.add)
@@ -243,7 +250,7 @@ def _goal(sim: _Simulator, goal: Sequence[Literal | Comparison]) -> list[str]:
         if isinstance(g, Literal):
             args = tuple(a.lower() for a in g.atom.args)
             c = _Condition("", (g.atom.predicate.lower(), tuple(range(len(args)))), g.positive,
-                           0.0, 0.0)
+                           0, 0)
         else:
             args, sides = _goal_sides(g)
             c = _Condition(g.comparator, None, True, sides[0], sides[1])
@@ -262,19 +269,19 @@ def _goal_sides(g: Comparison) -> tuple[tuple[str, ...], tuple[_Side, _Side]]:
             args.extend(a.lower() for a in side.args)
             sides.append((side.function.lower(), tuple(range(start, len(args)))))
         else:
-            sides.append(float(side))
+            sides.append(side)
     return tuple(args), (sides[0], sides[1])
 
 
-def check(model: Compiled, steps: Sequence[RawStep]) -> str | None:
+def check(model: Compiled, steps: Sequence[PlanStep]) -> str | None:
     """Validate steps (PDDL names) against a model read from PDDL (kitcomp.pddl.read): None when
     the plan is valid, else the first failing step and its failed conditions, or the goal
     conditions that do not hold after the last step."""
     sim = _Simulator(model)
-    for i, (name, args) in enumerate(steps, start=1):
-        why = sim.step(name.lower(), tuple(a.lower() for a in args))
+    for i, step in enumerate(steps, start=1):
+        why = sim.step(step.action.lower(), tuple(a.lower() for a in step.args))
         if why is not None:
-            return f"step {i} ({' '.join((name, *args))}): {why}"
+            return f"step {i} {step.text()}: {why}"
     failed = _goal(sim, model.problem.goal)
     if failed:
         after = f"after step {len(steps)}" if steps else "in the initial state"
@@ -282,7 +289,7 @@ def check(model: Compiled, steps: Sequence[RawStep]) -> str | None:
     return None
 
 
-def check_pddl(domain_text: str, problem_text: str, steps: Sequence[RawStep], *,
+def check_pddl(domain_text: str, problem_text: str, steps: Sequence[PlanStep], *,
                domain_where: str = "domain.pddl", problem_where: str = "problem.pddl"
                ) -> str | None:
     """Validate steps (PDDL names) against PDDL text: None when valid, else why not.
@@ -341,9 +348,9 @@ def validate(model: Compiled, steps: Sequence[PlanStep],
     is emitted and read back (or `read`, what `read_back(model)` gave), and the steps are renamed
     as the text names them. None when valid, else why not."""
     names, parsed = read if read is not None else read_back(model)
-    raw = [(names.actions.pddl(s.action), tuple(names.objects.pddl(a) for a in s.args))
-           for s in steps]
-    return check(parsed, raw)
+    return check(parsed, [PlanStep(names.actions.pddl(s.action),
+                                   tuple(names.objects.pddl(a) for a in s.args))
+                          for s in steps])
 
 
 __all__ = ["ReadBack", "check", "check_pddl", "read_back", "validate"]

@@ -225,8 +225,8 @@ def _schema_message(error: Any) -> str:
     if kind == "not":
         return f"{error.instance!r} is reserved for the world frame"
     if kind == "pattern":
-        return (f"{error.instance!r} is not a name (letters, digits, _ . -; not starting with "
-                "a digit)")
+        return (f"{error.instance!r} is not a name (letters of any script, digits, _ . -; not "
+                "starting with a digit)")
     return str(error.message)
 
 
