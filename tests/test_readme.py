@@ -78,3 +78,15 @@ def test_every_python_snippet_runs_on_its_own(workdir: Path) -> None:
         done = subprocess.run([sys.executable, "-c", snippet], cwd=workdir, env=env,
                               capture_output=True, text=True, timeout=300)
         assert done.returncode == 0, (snippet, done.stderr[-800:])
+
+
+def test_the_architecture_tree_names_every_package_and_no_other() -> None:
+    """The README's tree of src/kitcomp/ is the tree there is: a package added or removed
+    shows here."""
+    tree = README.split("```\nsrc/kitcomp/\n", 1)[1].split("```", 1)[0]
+    named = set(re.findall(r"^  (\w+)/", tree, re.MULTILINE))
+    source = ROOT / "src" / "kitcomp"
+    packages = {p.name for p in source.iterdir() if p.is_dir() and list(p.glob("*.py"))}
+    assert named == packages
+    for module in re.findall(r"\((\w+)\.py", tree):
+        assert list(source.rglob(f"{module}.py")), module

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 from fractions import Fraction
 
@@ -331,22 +331,6 @@ class Domain:
     def is_subtype(self, type_name: str, of: str) -> bool:
         """Whether `type_name` is `of` or one of its subclasses."""
         return self.tree.is_a(type_name, of)
-
-    def argument_problem(self, action: Action, args: Sequence[str],
-                         types: Mapping[str, str]) -> str:
-        """What is wrong with the arguments of a step of `action` (as many as it has
-        parameters), over objects of `types`: '' when nothing is, else
-        `argument 1 of attach-eff, tray_gripper_holder, is of type EndEffectorHolder, not Robot
-        (?robot)`."""
-        for position, (arg, param) in enumerate(zip(args, action.parameters, strict=True),
-                                                start=1):
-            found = types.get(arg)
-            head = f"argument {position} of {action.name}, {arg},"
-            if found is None:
-                return f"{head} is not an object of the cell"
-            if not self.is_subtype(found, param.type):
-                return f"{head} is of type {found}, not {param.type} (?{param.name})"
-        return ""
 
 
 def condition_key(item: Condition) -> tuple[object, ...]:
