@@ -12,7 +12,16 @@ from pathlib import Path
 from typing import TextIO
 
 from kitcomp.fileio import write_texts
-from kitcomp.model import Action, Compiled, Domain, KittingClass, Literal, Problem
+from kitcomp.model import (
+    Action,
+    Compiled,
+    Domain,
+    FunctionDef,
+    KittingClass,
+    Literal,
+    PredicateDef,
+    Problem,
+)
 from kitcomp.model.text import Naming
 from kitcomp.pddl.names import NameMap, Names, safe
 
@@ -97,24 +106,26 @@ def _signature(params: Iterable[tuple[str, str]], types: NameMap) -> str:
     return " ".join(f"?{safe(n)} - {types.pddl(t)}" for n, t in params)
 
 
+def _declarations(out: TextIO, section: str, declared: Iterable[PredicateDef | FunctionDef],
+                  pddl: NameMap, types: NameMap) -> None:
+    """A domain's `(:predicates ...)` or `(:functions ...)`: each name with its typed
+    parameters, after its comment."""
+    out.write(f"  ({section}\n")
+    for d in declared:
+        _comment(out, d.comment, "    ")
+        sig = _signature(zip(_vars(d.params), d.params, strict=True), types)
+        out.write(f"    ({pddl.pddl(d.name)}{' ' + sig if sig else ''})\n")
+    out.write("  )\n")
+
+
 def write_domain(domain: Domain, out: TextIO, names: Names) -> None:
     """Write the PDDL domain of `domain` to `out`."""
     out.write(f"(define (domain {names.domain})\n")
     out.write(f"  (:requirements {requirements(domain)})\n")
     write_types(out, domain.types, names.types)
-    out.write("  (:predicates\n")
-    for p in domain.predicates:
-        _comment(out, p.comment, "    ")
-        sig = _signature(zip(_vars(p.params), p.params, strict=True), names.types)
-        out.write(f"    ({names.predicates.pddl(p.name)}{' ' + sig if sig else ''})\n")
-    out.write("  )\n")
+    _declarations(out, ":predicates", domain.predicates, names.predicates, names.types)
     if domain.functions:
-        out.write("  (:functions\n")
-        for f in domain.functions:
-            _comment(out, f.comment, "    ")
-            sig = _signature(zip(_vars(f.params), f.params, strict=True), names.types)
-            out.write(f"    ({names.functions.pddl(f.name)}{' ' + sig if sig else ''})\n")
-        out.write("  )\n")
+        _declarations(out, ":functions", domain.functions, names.functions, names.types)
     for action in domain.actions:
         _write_action(out, action, names)
     out.write(")\n")
