@@ -64,8 +64,7 @@ class Evaluator:
         self.every: Index = np.arange(self.count, dtype=np.intp)
         self.full = self.count <= FULL_TABLE_OBJECTS
         self._kept = _Pass(self)
-        self._codes: NDArray[np.int8] | None = None
-        self._dirs: NDArray[np.int8] | None = None
+        self._whole: dict[str, NDArray[np.int8]] = {}  # "rcc8", "directions": N-by-N tables
         self._classes: dict[str, NDArray[np.bool_]] = {}
         self.declarations = _declarations(knowledge, scene)
         self._declared = {name: (np.array([d.a for d in ds], dtype=np.intp),
@@ -75,25 +74,24 @@ class Evaluator:
     # ------------------------------------------------------------------ raw codes
     def codes_between(self, rows: Index, cols: Index) -> NDArray[np.int8]:
         """RCC8 codes (rows, cols, 3) of a rectangle of pairs."""
-        whole = rows is self.every and cols is self.every
-        if self._codes is not None or (self.full and whole):
-            if self._codes is None:
-                self._codes = rcc8_between(self.lo, self.hi, self.lo, self.hi,
-                                           self.scene.tolerance)
-            return self._pick(self._codes, rows, cols)
-        return rcc8_between(self.lo[rows], self.hi[rows], self.lo[cols], self.hi[cols],
-                            self.scene.tolerance)
+        return self._table("rcc8", rows, cols)
 
     def directions_between(self, rows: Index, cols: Index) -> NDArray[np.int8]:
         """Direction codes (rows, cols, 3) of a rectangle of pairs."""
-        whole = rows is self.every and cols is self.every
-        if self._dirs is not None or (self.full and whole):
-            if self._dirs is None:
-                self._dirs = directions_between(self.lo, self.hi, self.lo, self.hi,
-                                                self.scene.tolerance)
-            return self._pick(self._dirs, rows, cols)
-        return directions_between(self.lo[rows], self.hi[rows], self.lo[cols], self.hi[cols],
-                                  self.scene.tolerance)
+        return self._table("directions", rows, cols)
+
+    def _table(self, kind: str, rows: Index, cols: Index) -> NDArray[np.int8]:
+        """RCC8 or direction codes of a rectangle of pairs: from the whole N-by-N table when
+        the scene keeps it (made on first use), else computed for the rectangle alone."""
+        compute = rcc8_between if kind == "rcc8" else directions_between
+        kept = self._whole.get(kind)
+        if kept is not None or (self.full and rows is self.every and cols is self.every):
+            if kept is None:
+                kept = self._whole[kind] = compute(self.lo, self.hi, self.lo, self.hi,
+                                                   self.scene.tolerance)
+            return self._pick(kept, rows, cols)
+        return compute(self.lo[rows], self.hi[rows], self.lo[cols], self.hi[cols],
+                       self.scene.tolerance)
 
     def _pick(self, codes: NDArray[np.int8], rows: Index, cols: Index) -> NDArray[np.int8]:
         if rows is self.every and cols is self.every:
