@@ -14,7 +14,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import replace
 from pathlib import Path
-from typing import Protocol
+from typing import Protocol, runtime_checkable
 
 from kitcomp.errors import KitcompError
 from kitcomp.execution.fmea import diagnose
@@ -25,7 +25,7 @@ from kitcomp.model import Comparison, Compiled
 from kitcomp.model.knowledge import Knowledge
 from kitcomp.model.numbers import Number, number_text
 from kitcomp.model.plan import PlanResult, PlanStep
-from kitcomp.model.scene import Scene
+from kitcomp.model.scene import Scene, Stamp, plan_id
 from kitcomp.model.semantics import Inapplicable, Semantics
 from kitcomp.model.state import State
 from kitcomp.model.text import sexp
@@ -46,6 +46,15 @@ class Scenes(Protocol):
 
     def __call__(self, k: int, current: Scene, step: PlanStep, state: State) -> Scene | None:
         ...
+
+
+@runtime_checkable
+class Following(Protocol):
+    """A source of scenes told which steps the run follows from now on: at the start, after a
+    remedy or a re-plan (`number`: the plan's number, 1 the first; `index`: the step reached)."""
+
+    def follow(self, number: int, steps: Sequence[PlanStep], index: int, scene: Scene,
+               state: State) -> None: ...
 
 
 def _failed(checks: list[Check]) -> list[dict[str, object]]:
@@ -129,6 +138,7 @@ class Monitor:
         steps = list(plan)
         if not self.report.plans:
             self.report.plans.append([s.to_json() for s in steps])
+        self._follow(steps, index, scene, state)
         limit = len(self.report.steps) + self.max_steps  # steps of a resumed run's past excluded
         while index < len(steps) and len(self.report.steps) < limit:
             step = steps[index]
@@ -150,10 +160,13 @@ class Monitor:
                     return self._stop(scene, state, scene_index)
                 steps, index = new, 0
                 self._checkpoint(steps, index, state, scene_index, record)
+                self._follow(steps, index, scene, state)
                 continue
             after = self.scenes(scene_index + 1, scene, step, state)
             if after is None:
-                self.report.stop("waiting", f"no snapshot after step {record.number}")
+                self.report.stop("waiting", f"no snapshot after step {record.number}: waiting "
+                                 f"for a snapshot of step {index + 1} of plan "
+                                 f"{len(self.report.plans)}")
                 record.decision, record.message = "stopped", "waiting for the next snapshot"
                 self.report.steps.pop()  # the step did not run; a resumed run starts with it
                 self._checkpoint(steps, index, state, scene_index, None)
@@ -173,6 +186,7 @@ class Monitor:
                 return self._stop(scene, state, scene_index)
             steps, index = new, 0
             self._checkpoint(steps, index, state, scene_index, record)
+            self._follow(steps, index, scene, state)
         if index < len(steps):  # the step limit, not the plan's end: a resumed run goes on
             self.report.stop("failed", f"stopped after {self.max_steps} steps, the most one run "
                              "carries out (recoveries that do not converge?); --resume goes on")
@@ -180,6 +194,10 @@ class Monitor:
             self._goal(scene, state)
             return self.report
         return self._finish(scene, state)
+
+    def _follow(self, steps: list[PlanStep], index: int, scene: Scene, state: State) -> None:
+        if isinstance(self.scenes, Following):
+            self.scenes.follow(len(self.report.plans), steps, index, scene, state)
 
     def _recover(self, record: StepRecord, step: PlanStep, checks: list[Check], phase: str,
                  state: State, steps: list[PlanStep], rest: int) -> list[PlanStep] | None:
@@ -246,18 +264,51 @@ def initial_state(model: Compiled) -> State:
 
 
 class Snapshots:
-    """The snapshots of a run, in order; with `then`, the scenes it gives after them (the
-    digital twin's predictions)."""
+    """The snapshots of a run; with `then`, the scenes it gives after them (the digital twin's
+    predictions).
+
+    Unstamped snapshots are taken in file order. Stamped ones (`Scene.stamp`, as the twins write
+    them) are bound to their steps: the one after step n of the plan followed is the one stamped
+    with that plan's id and n, whatever its place among the files; after a remedy or a re-plan
+    the steps are another plan's, and the old plan's snapshots are not used.
+    """
 
     def __init__(self, files: Sequence[Path], read: Callable[[Path], Scene],
                  then: SceneSource | None = None) -> None:
         self.files, self.read, self.then = list(files), read, then
+        self._stamps: dict[Stamp, Path] | None = None
+        self._plan, self._step = "", 0
 
     def first(self, k: int = 0) -> Scene:
-        """Snapshot `k` (the last one when there are fewer)."""
+        """Snapshot `k` in file order (the last one when there are fewer)."""
         return self.read(self.files[min(k, len(self.files) - 1)])
 
+    def follow(self, number: int, steps: Sequence[PlanStep], index: int, scene: Scene,
+               state: State) -> None:
+        """From now on the run carries out `steps` from `index`."""
+        self._plan, self._step = plan_id([s.text() for s in steps]), index
+
+    def stamped(self) -> dict[Stamp, Path]:
+        """The stamped snapshots by their stamps (empty: none is stamped)."""
+        if self._stamps is None:
+            self._stamps = {}
+            for f in self.files:
+                stamp = self.read(f).stamp
+                if stamp is not None:
+                    self._stamps.setdefault(stamp, f)
+        return self._stamps
+
     def __call__(self, k: int, current: Scene, step: PlanStep, state: State) -> Scene | None:
+        stamps = self.stamped()
+        if stamps:
+            self._step += 1
+            found = stamps.get(Stamp(self._plan, self._step)) if self._plan else None
+            if found is not None:
+                return self.read(found)
+            if self.then is None:
+                self._step -= 1  # not carried out: waiting for its snapshot
+                return None
+            return self.then(k, current, step, state)
         if k < len(self.files):
             return self.read(self.files[k])
         return self.then(k, current, step, state) if self.then is not None else None

@@ -6,7 +6,9 @@ bounds into arrays for the vectorised relations.
 
 from __future__ import annotations
 
+import hashlib
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from kitcomp.model.vocabulary import DECLARED_AS
@@ -132,6 +134,12 @@ class Stamp:
             raise ValueError("a stamp names its plan")
         if isinstance(self.step, bool) or not isinstance(self.step, int) or self.step < 0:
             raise ValueError(f"a stamp's step is a whole number >= 0, got {self.step!r}")
+
+
+def plan_id(step_texts: Sequence[str]) -> str:
+    """The id of a plan, for snapshot stamps: `sha256:` and 16 hex digits of its steps' texts."""
+    digest = hashlib.sha256("\n".join(step_texts).encode("utf-8")).hexdigest()
+    return f"sha256:{digest[:16]}"
 
 
 @dataclass(frozen=True)

@@ -22,8 +22,9 @@ from kitcomp.execution.physics.program import (
 )
 from kitcomp.execution.physics.render import NoRenderer, View
 from kitcomp.execution.physics.settings import Settings
-from kitcomp.execution.physics.snapshot import PHYSICS_SOURCE, plan_id, scene_document
+from kitcomp.execution.physics.snapshot import PHYSICS_SOURCE, scene_document
 from kitcomp.execution.physics.twin import PhysicsTwin, StepLog
+from kitcomp.model.scene import plan_id
 
 __all__ = ["FAULTS", "PHYSICS_SOURCE", "Fault", "NoRenderer", "PhysicsTwin", "ProgramStep",
            "Settings", "StepLog", "Twin", "View", "cell_png", "check_program", "parse_fault",

@@ -21,7 +21,11 @@ from kitcomp.model.scene import Scene, Stamp
 
 
 class Twin(Protocol):
-    """What drives a cell step by step and senses it: the physics twin is one."""
+    """What drives a cell step by step and senses it: the physics twin is one. `tool` and
+    `held`: the end effector the robot wears and the object it holds now (None: none)."""
+
+    tool: str | None
+    held: str | None
 
     def reset(self, scene: Scene) -> Scene:
         """Build the cell of `scene`; what it looks like at rest."""

@@ -8,7 +8,6 @@ every pose relative to the object the snapshot says it rests on or hangs from.
 
 from __future__ import annotations
 
-import hashlib
 from collections.abc import Sequence
 from dataclasses import replace
 from typing import Any
@@ -24,12 +23,6 @@ from kitcomp.model.scene import WORLD, Matrix4, Scene, SceneObject
 PHYSICS_SOURCE = "(physics twin)"
 #: Decimal places of lengths in scene.json (micrometres).
 DIGITS = 6
-
-
-def plan_id(step_texts: Sequence[str]) -> str:
-    """The id of a plan, for snapshot stamps: `sha256:` and 16 hex digits of its steps' texts."""
-    digest = hashlib.sha256("\n".join(step_texts).encode("utf-8")).hexdigest()
-    return f"sha256:{digest[:16]}"
 
 
 def shape_of(o: SceneObject) -> Shape:
