@@ -324,5 +324,5 @@ def test_the_text_report_and_the_page_write_a_failed_literal_alike() -> None:
     report = Report([step], status="failed", message="step 9 failed")
     written = ["(part-location-kit part_a_1 kit_a2b2c1)", "(not (robot-empty robot_1))"]
     assert f"FAILED: {', '.join(written)}" in report_table(report)
-    page = report_html(report, "run", lambda r: (None, "no picture"))
+    page = report_html(report, "run", lambda r: ([], "no picture"))
     assert "FAILED<br>" + "<br>".join(written) in page

@@ -25,6 +25,7 @@ from kitcomp.cli.tools import (
     example_command,
     generate_command,
 )
+from kitcomp.cli.twins import render_command
 
 
 class _Kitcomp(Main):
@@ -48,7 +49,8 @@ def main() -> None:
 
 for _command in (compile_command, plan_command, simulate_command, monitor_command,
                  generate_command, check_predicates_command, relations_command,
-                 commands_command, check_models_command, convert_command, example_command):
+                 commands_command, check_models_command, convert_command, example_command,
+                 render_command):
     _command.params.extend(verbosity_options())
     main.add_command(_command)
 main.params.extend(verbosity_options())

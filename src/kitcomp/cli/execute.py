@@ -28,6 +28,16 @@ from kitcomp.cli.feedback import done, progress_shown, quiet, say
 from kitcomp.cli.outputs import OUTPUT, in_folder, refuse_overwrite
 from kitcomp.cli.render import report_table
 from kitcomp.cli.report_page import report_html
+from kitcomp.cli.twins import (
+    TWINS,
+    Programs,
+    parse_fail,
+    physics_picture,
+    physics_scenes,
+    plan_files,
+    simulate_physics,
+    stale_plan_file,
+)
 from kitcomp.errors import KitcompError, LoadError
 
 if TYPE_CHECKING:
@@ -35,6 +45,16 @@ if TYPE_CHECKING:
     from kitcomp.execution.records import StepRecord
     from kitcomp.model.cell import Cell
     from kitcomp.model.knowledge import Knowledge
+
+FAIL_OPTION = click.option(
+    "--fail", "fail", metavar="STEP:KIND",
+    help="Make this step of the plan fail on the twin: drop (the kinematic twin: the held "
+         "object lands beside its destination); with --twin mujoco also misplace[:DX[,DY[,DZ]]]"
+         ", slip, tool-not-attached (docs/twin.md).")
+POSE_NOISE_OPTION = click.option(
+    "--pose-noise", "pose_noise", type=click.FloatRange(0.0, 1.0), metavar="M",
+    help="With --twin mujoco: a sensor error of M metres (standard deviation, per axis) in "
+         "each snapshot's positions.")
 
 
 @click.command("simulate")
@@ -44,8 +64,12 @@ if TYPE_CHECKING:
 @SCENE_OVERRIDE
 @click.option("--plan", "plan_file", type=click.Path(path_type=Path),
               help="Run this plan (plan.txt or plan.json) instead of planning.")
-@click.option("--fail", "fail", metavar="STEP:drop",
-              help="At this step, drop the held object beside its destination.")
+@click.option("--twin", "twin", type=click.Choice(TWINS), default="kinematic",
+              show_default=True,
+              help="The twin: the kinematic model (objects set where the step puts them) or "
+                   "MuJoCo's physics (the step's CRCL commands carried out; the sim extra).")
+@FAIL_OPTION
+@POSE_NOISE_OPTION
 @click.option("--steps", "limit", type=click.IntRange(0), help="Stop after this many steps.")
 @click.option("--timeout", type=Seconds(), default=None,
               help="Seconds the planner may run (without --plan).")
@@ -56,51 +80,66 @@ if TYPE_CHECKING:
 @MESH_OPTION
 @reported
 def simulate_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
-                     scene: Path | None, plan_file: Path | None, fail: str | None,
-                     limit: int | None, timeout: float | None, out: Path, trust: str,
-                     as_json: bool) -> None:
+                     scene: Path | None, plan_file: Path | None, twin: str, fail: str | None,
+                     pose_noise: float | None, limit: int | None, timeout: float | None,
+                     out: Path, trust: str, as_json: bool) -> None:
     """Dry-run a plan on a digital twin of the cell and write the snapshot after each step.
 
     CELL: a cell folder, or ontology files with --init and --goal, as for compile; the twin
     starts from the cell's own geometry (--scene: another snapshot instead).
 
-    Exit status: 0 simulated, 2 bad input; without --plan, 1 when the goal is proven
-    unsolvable, 4 when the planner times out, 5 when it fails.
+    With --twin mujoco each step's CRCL commands (those `kitcomp commands` writes) run on the
+    physics twin, and each snapshot is stamped with the plan and the step it follows.
+
+    Exit status: 0 simulated, 2 bad input (the sim extra missing too); without --plan, 1 when
+    the goal is proven unsolvable, 4 when the planner times out, 5 when it fails.
 
     \b
       kitcomp simulate cell --scene cell/scenes/00-initial.json -o run
       kitcomp simulate cell --scene cell/scenes/00-initial.json --plan plan.txt \\
           --fail 9:drop -o run
+      kitcomp simulate cell --twin mujoco --fail 9:drop --pose-noise 0.001 -o run
       kitcomp monitor cell --scenes run --plan run/plan.txt -o report
     """
     import json
 
+    from kitcomp.execution.physics.engine import load_mujoco
     from kitcomp.execution.twin import scene_json, simulate, start_scene, twin_for
     from kitcomp.fileio import write_texts
 
     if plan_file is not None and timeout is not None:
         raise KitcompError("--timeout is for the planner; with --plan nothing is planned")
+    _twin_options(twin, fail, pose_noise)
     earlier = [p for p in out.iterdir() if _is_snapshot(p.name)] if out.is_dir() else []
     refuse_overwrite([*in_folder(out, "plan.txt", "000-initial.json"), *earlier], paths, init,
                      goal, scene, plan_file)
     cell = command_cell(paths, init, goal, scene, trust)
     model = cell.compiled
+    faults = parse_fail(fail, twin)
+    if twin == "mujoco":
+        load_mujoco("the physics twin (--twin mujoco)")  # one line, before anything is planned
     steps = load_plan(plan_file, model, planner_for("enhsp", None, timeout))
-    fail_step, failure = _parse_fail(fail)
+    fail_step, failure = next(iter(faults.items()), (0, ""))
     run_steps = len(steps) if limit is None else min(limit, len(steps))
     if fail is not None and not 1 <= fail_step <= run_steps:
         raise KitcompError(f"--fail {fail}: step {fail_step} is not one of the {run_steps} steps "
                            f"simulated (1 to {run_steps})")
-    twin = twin_for(cell, start_scene(cell), model.problem.init)
-    texts = {"000-initial.json": json.dumps(scene_json(twin.scene, "initial"), indent=1)}
     chosen = steps[:limit] if limit is not None else steps
     snapshots: list[dict[str, Any]] = []
-    for number, step, after in simulate(twin, chosen, fail_step, failure):
-        note = f"after {step.text()}" + (" (FAILED: dropped)" if number == fail_step else "")
+    if twin == "mujoco":
+        runs, initial = simulate_physics(cell, steps, len(chosen), faults, pose_noise or 0.0)
+    else:
+        kinematic = twin_for(cell, start_scene(cell), model.problem.init)
+        initial = scene_json(kinematic.scene, "initial")
+        runs = ((n, s, scene_json(a, f"after {s.text()}" + (
+            " (FAILED: dropped)" if n == fail_step else "")))
+            for n, s, a in simulate(kinematic, chosen, fail_step, str(failure)))
+    texts = {"000-initial.json": json.dumps(initial, indent=1)}
+    for number, step, doc in runs:
         name = f"{number:03d}-{step.action}.json"
-        texts[name] = json.dumps(scene_json(after, note), indent=1)
+        texts[name] = json.dumps(doc, indent=1)
         snapshots.append({"number": number, **step.to_json(), "file": str(out / name),
-                          "failure": failure if number == fail_step else None})
+                          "failure": str(failure) if number == fail_step else None})
     texts["plan.txt"] = "".join(f"{i} {s.text()}\n" for i, s in enumerate(steps, start=1))
     write_texts(out, texts, stale=_is_snapshot)  # an earlier run's snapshots go with it
     if as_json:
@@ -115,13 +154,12 @@ def _is_snapshot(name: str) -> bool:
     return re.fullmatch(r"\d{3}-[\w.-]+\.json", name) is not None
 
 
-def _parse_fail(fail: str | None) -> tuple[int, str]:
-    if fail is None:
-        return 0, ""
-    number, _, kind = fail.partition(":")
-    if not number.isdigit() or kind != "drop":
-        raise KitcompError(f"--fail {fail!r}: expected STEP:drop, e.g. 9:drop")
-    return int(number), kind
+def _twin_options(twin: str | None, fail: str | None, pose_noise: float | None) -> None:
+    """--pose-noise goes with the physics twin, --fail with a twin."""
+    if pose_noise is not None and twin != "mujoco":
+        raise KitcompError("--pose-noise is the physics twin's sensor noise: give --twin mujoco")
+    if fail is not None and twin is None:
+        raise KitcompError("--fail makes a twin fail: give --twin (or --twin mujoco)")
 
 
 #: What a monitored run writes into OUT (the world model is its own input with --resume).
@@ -137,9 +175,14 @@ MONITOR_EXIT = {"goal-reached": 0, "timeout": 4, "error": 5}
 @GOAL_OPTION
 @click.option("--scenes", "scenes_dir", type=click.Path(path_type=Path),
               help="Folder of snapshots in order: the initial one, then one after each step.")
-@click.option("--twin", is_flag=True,
-              help="Run the plan on the digital twin of the cell, step by step, from its own "
-                   "geometry (instead of a folder of snapshots).")
+@click.option("--twin", "twin", type=click.Choice(TWINS), is_flag=False,
+              flag_value="kinematic", default=None, metavar="[mujoco]",
+              help="Run the plan on a digital twin of the cell, step by step, from its own "
+                   "geometry (instead of a folder of snapshots): --twin alone the kinematic "
+                   "model, --twin mujoco the physics twin running each step's CRCL commands "
+                   "(the sim extra).")
+@FAIL_OPTION
+@POSE_NOISE_OPTION
 @SCENE_OVERRIDE
 @click.option("--plan", "plan_file", type=click.Path(path_type=Path),
               help="Run this plan instead of planning first.")
@@ -160,7 +203,8 @@ MONITOR_EXIT = {"goal-reached": 0, "timeout": 4, "error": 5}
 @MESH_OPTION
 @reported
 def monitor_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
-                    scenes_dir: Path | None, twin: bool, scene: Path | None,
+                    scenes_dir: Path | None, twin: str | None, fail: str | None,
+                    pose_noise: float | None, scene: Path | None,
                     plan_file: Path | None, simulate: bool, resume: bool, restart: bool,
                     timeout: float, out: Path, trust: str, as_json: bool) -> None:
     """Run a plan on the cell: check before and after each step, name failures, recover.
@@ -189,17 +233,26 @@ def monitor_command(paths: tuple[Path, ...], init: Path | None, goal: Path | Non
     from kitcomp.execution.store import Store
     from kitcomp.fileio import ensure_folder, write_texts
 
-    if (scenes_dir is None) == (not twin):
+    if (scenes_dir is None) == (twin is None):
         raise KitcompError("give --scenes DIR (a folder of snapshots) or --twin (the digital "
                            "twin of the cell), one of them")
     if simulate and twin:
         raise KitcompError("--simulate goes with --scenes: with --twin every scene is the "
                            "twin's")
+    _twin_options(twin, fail, pose_noise)
+    if fail is not None and twin != "mujoco":
+        raise KitcompError("--fail in a monitored run goes with the physics twin: give "
+                           "--twin mujoco (or record a failing run with simulate --fail)")
+    if twin == "mujoco" and resume and not restart:
+        raise KitcompError("--resume goes with --scenes or the kinematic twin: the physics "
+                           "twin's cell is not kept between runs (--restart starts over)")
     files = _snapshot_files(scenes_dir) if scenes_dir is not None else []
     refuse_overwrite(in_folder(out, *MONITOR_FILES), paths, init, goal, scene, plan_file, files)
     cell = command_cell(paths, init, goal, scene, trust)
     model, knowledge = cell.compiled, cell.knowledge
-    scenes = _scenes(cell, files, simulate)
+    faults = parse_fail(fail, twin or "")
+    physics = physics_scenes(cell, faults, pose_noise or 0.0) if twin == "mujoco" else None
+    scenes = Programs(cell, physics or _scenes(cell, files, simulate))
     classes = knowledge.class_names()
     planner = planner_for("enhsp", None, timeout, again=True)  # re-plans start no process
     with progress_shown() as progress:
@@ -214,10 +267,15 @@ def monitor_command(paths: tuple[Path, ...], init: Path | None, goal: Path | Non
             report = start_run(model, knowledge, planner, scenes, store, steps, progress)
     table = report_table(report)
     name = " ".join(str(p) for p in paths) or str(init or "cell")
-    page = report_html(report, f"kitcomp monitor: {name}",
-                       lambda r: _step_picture(r, knowledge, classes))
+    def picture(r: StepRecord) -> tuple[list[bytes], str]:
+        drawn = physics_picture(r, physics, cell, report) if physics is not None else None
+        return drawn if drawn is not None else _step_picture(r, knowledge, classes)
+
+    page = report_html(report, f"kitcomp monitor: {name}", picture)
     write_texts(out, {"report.json": json.dumps(report.to_json(), indent=2) + "\n",
-                      "report.txt": table, "report.html": page})
+                      "report.txt": table, "report.html": page,
+                      **plan_files(report, scenes.programs)},
+                stale=stale_plan_file(len(report.plans)))
     if as_json:
         echo_json(report.to_json())
     elif not quiet():  # -q: the table is in report.txt
@@ -254,7 +312,7 @@ def _scenes(cell: Cell, files: list[Path], simulate: bool) -> Scenes:
 
 
 def _step_picture(record: StepRecord, knowledge: Knowledge, classes: set[str]
-                  ) -> tuple[bytes | None, str]:
+                  ) -> tuple[list[bytes], str]:
     """The picture of a failed step on the scene it failed on, and what failed."""
     from kitcomp.execution.twin import TWIN_SOURCE
     from kitcomp.loaders.scene import read_scene
@@ -265,15 +323,15 @@ def _step_picture(record: StepRecord, knowledge: Knowledge, classes: set[str]
     phase = "pre" if record.pre is not None and record.pre.failed else "post"
     checked = record.pre if phase == "pre" else record.post
     if checked is None or checked.scene == TWIN_SOURCE or not Path(checked.scene).is_file():
-        return None, f"checked on the digital twin ({phase}); no snapshot to draw"
+        return [], f"checked on the digital twin ({phase}); no snapshot to draw"
     try:
         scene = read_scene(Path(checked.scene), classes, mesh_outside=mesh_outside())
         checks = run_checks(Evaluator(knowledge, scene),
                             action_literals(knowledge, record.step, phase), True)
-        return scene_png(scene, checks, f"step {record.number}: {record.action} ({phase})"), \
+        return [scene_png(scene, checks, f"step {record.number}: {record.action} ({phase})")], \
             caption(checks)
     except KitcompError as e:  # kitcomp[plot] missing, say: the page goes without the picture
-        return None, e.message()
+        return [], e.message()
 
 
 @click.command("commands")

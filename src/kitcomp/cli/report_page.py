@@ -49,8 +49,9 @@ def _row(r: StepRecord) -> str:
 
 
 def report_html(report: Report, title: str,
-                picture: Callable[[StepRecord], tuple[bytes | None, str]]) -> str:
-    """The page; `picture(record)` gives a failed step's PNG (or None) and a note."""
+                picture: Callable[[StepRecord], tuple[list[bytes], str]]) -> str:
+    """The page; `picture(record)` gives a failed step's PNGs (the cell before and after it,
+    say; none when it cannot be drawn) and a note."""
     head = ("<tr><th>step</th><th>action</th><th>checked on</th><th>before (pre)</th>"
             "<th>after (post)</th><th>failure mode</th><th>decision</th></tr>")
     rows = "\n".join(_row(r) for r in report.steps)
@@ -61,9 +62,9 @@ def report_html(report: Report, title: str,
     for r in report.steps:
         if not any(p is not None and p.failed for p in (r.pre, r.post)):
             continue
-        png, note = picture(r)
-        body = (f'<img alt="step {r.number}" src="data:image/png;base64,'
-                f'{base64.b64encode(png).decode()}">' if png else "")
+        pngs, note = picture(r)
+        body = "".join(f'<img alt="step {r.number}" src="data:image/png;base64,'
+                       f'{base64.b64encode(png).decode()}">' for png in pngs)
         figures.append(f'<figure id="step-{r.number}">{body}<figcaption>step {r.number} '
                        f"<code>{escape(r.action)}</code>: {escape(note)}</figcaption></figure>")
     return (f"<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"

@@ -13,11 +13,14 @@ from kitcomp.execution.twin import start_scene
 from kitcomp.model.cell import Cell
 from kitcomp.model.commands import Command
 from kitcomp.model.plan import PlanStep
+from kitcomp.model.scene import Scene
 
 
-def plan_commands(steps: Sequence[PlanStep], cell: Cell) -> list[Command]:
-    """The CRCL commands that carry out `steps` in `cell`, from its initial geometry."""
-    model = Kinematics(cell, start_scene(cell))
+def plan_commands(steps: Sequence[PlanStep], cell: Cell, scene: Scene | None = None, *,
+                  tool: str | None = None, held: str | None = None) -> list[Command]:
+    """The CRCL commands that carry out `steps` in `cell`, from its initial geometry (`scene`:
+    from this one instead, the robot wearing `tool` and holding `held`: a re-plan's start)."""
+    model = Kinematics(cell, scene if scene is not None else start_scene(cell), tool, held)
     out = [Command("InitCanon"), Command("SetLengthUnits", text="meter")]
     for number, step in enumerate(steps, start=1):
         out += model.step(step, number=number)
