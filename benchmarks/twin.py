@@ -5,7 +5,9 @@ The a2b2c1 CRCL program (the plan of tests/data/a2b2c1-plan.txt, turned into com
 taken after each step: without a fault and with a drop at step 9 (put-part). Wall seconds
 against simulated seconds (how much faster than real time). Then larger cells
 (benchmarks/scenes.py: trays of 30 parts on stands) built and brought to rest, and one part
-carried from its tray into the kit; and one 3-D picture. Medians of 3, in one process after a
+carried from its tray into the kit; one 3-D picture; and whole monitored runs on the twin
+(`kitcomp monitor --twin mujoco`): a2b2c1 with a drop at step 9 (re-plan included; target under
+30 s) and a generated 100-part order. Medians of 3, in one process after a
 warm-up (imports and MuJoCo's first model are not counted). The table is printed and written to
 benchmarks/results/twin.md.
 """
@@ -56,13 +58,19 @@ def _program_run(knowledge: Any, scene: Any, commands: Any, faults: dict[int, An
     return twin.engine.time
 
 
+def _cell() -> Any:
+    from kitcomp import load_cell
+
+    return load_cell(ROOT / "examples" / "a2b2c1")
+
+
 def _a2b2c1_rows(knowledge: Any, runs: int) -> list[str]:
     from kitcomp.execution.commands import plan_commands
     from kitcomp.execution.physics import parse_fault
     from kitcomp.loaders.scene import read_scene
 
     scene = read_scene(SCENE)
-    commands = plan_commands(_steps(), scene, knowledge)
+    commands = plan_commands(_steps(), _cell(), scene)
     rows = []
     for label, faults in (("no fault", {}), ("9:drop", {9: parse_fault("drop")})):
         wall, simulated = _timed(lambda f=faults: _program_run(knowledge, scene, commands, f),
@@ -86,7 +94,7 @@ def _scale_rows(knowledge: Any, runs: int) -> list[str]:
     rows = []
     for n in SIZES:
         scene = parse_scene(json.dumps(kitting_scene(n)), f"cell-{n}.json")
-        program = program_steps(plan_commands(steps, scene, knowledge))
+        program = program_steps(plan_commands(steps, _cell(), scene))
         twin = PhysicsTwin(knowledge)
         build, _ = _timed(lambda s=scene, t=twin: t.reset(s), runs)
 
@@ -124,6 +132,47 @@ def _picture(knowledge: Any, runs: int) -> str:
             f"{seconds:.2f} s.")
 
 
+#: The monitored a2b2c1 run with a drop, re-plan included, must take at most this long (s).
+TARGET = 30.0
+#: A generated order of 100 parts: (part types, parts per kit, kits).
+ORDER = (4, 25, 4)
+
+
+def _monitored_rows() -> list[str]:
+    """Whole monitored runs on the physics twin, each command a new process as a user runs it:
+    a2b2c1 with --fail 9:drop (the re-plan, the report's 3-D pictures and every start-up
+    included) and a generated 100-part order. Wall seconds of `kitcomp monitor` alone."""
+    import sys
+    import tempfile
+
+    from benchmarks.proc import run
+
+    k = str(Path(sys.executable).with_name("kitcomp"))
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        here = Path(tmp)
+        types, per_kit, kits = ORDER
+        cases = (("a2b2c1, --fail 9:drop", ["example", "a2b2c1"], ["--fail", "9:drop"]),
+                 (f"generated, {per_kit * kits} parts in {kits} kits",
+                  ["generate", "--parts-types", str(types), "--parts-per-kit", str(per_kit),
+                   "--kits", str(kits)], []))
+        for n, (label, make, extra) in enumerate(cases):
+            cell, plan, out = here / f"c{n}", here / f"p{n}", here / f"m{n}"
+            for cmd in ([k, *make, "-o", str(cell), "-q"], [k, "plan", str(cell), "-o",
+                                                           str(plan), "-q"]):
+                if run(cmd).code != 0:
+                    raise SystemExit(f"{' '.join(cmd)}: failed")
+            done = run([k, "monitor", str(cell), "--twin", "mujoco", *extra, "--plan",
+                        str(plan / "plan.txt"), "-o", str(out), "--json"])
+            report = json.loads(done.stdout)
+            modes = sorted({m["name"] for s in report["steps"] for m in s["failure_modes"]})
+            rows.append(f"| {label} | {len(report['steps'])} | {len(report['plans'])} | "
+                        f"{', '.join(modes) or 'none'} | {report['status']} | "
+                        f"{done.seconds:.1f} | {done.peak_mb:.0f} |")
+            print(rows[-1], flush=True)
+    return rows
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="python -m benchmarks.twin", description=__doc__)
     parser.add_argument("--runs", type=int, default=RUNS)
@@ -139,6 +188,14 @@ def main(argv: list[str] | None = None) -> None:
     rows = _a2b2c1_rows(knowledge, args.runs) + _scale_rows(knowledge, args.runs)
     picture = _picture(knowledge, args.runs)
     print(picture)
+    monitored = ["| `kitcomp monitor --twin mujoco` | steps | plans | failure modes | status | "
+                 "wall (s) | peak memory (MB) |", "|---|---:|---:|---|---|---:|---:|"]
+    print("\n".join(monitored), flush=True)
+    monitored += _monitored_rows()
+    a2b2c1 = float(monitored[2].split("|")[6])
+    verdict = (f"The monitored a2b2c1 run with a drop took {a2b2c1:.1f} s: "
+               f"{'within' if a2b2c1 <= TARGET else 'over'} the {TARGET:.0f} s target.")
+    print(verdict)
     lines = ["# Physics twin benchmark", "",
              f"Machine: {platform.machine()}, Python {platform.python_version()}; "
              f"`python -m benchmarks.twin`. Medians of {args.runs} runs in one process after a "
@@ -146,7 +203,10 @@ def main(argv: list[str] | None = None) -> None:
              "scenes/00-initial.json, a settled snapshot after every step. *N objects*: "
              "benchmarks/scenes.py's cells (30 parts to a tray), built as a MuJoCo model and "
              "brought to rest, then one part carried into the kit.", "",
-             *header, *rows, "", picture, ""]
+             *header, *rows, "", picture, "",
+             "Monitored runs (`kitcomp monitor CELL --twin mujoco --plan PLAN`, a new process "
+             "each, after `kitcomp plan`): every step carried out on the twin and checked, the "
+             "re-plans and report.html's pictures included.", "", *monitored, "", verdict, ""]
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text("\n".join(lines), encoding="utf-8")
 
