@@ -102,7 +102,7 @@ def test_every_plan_of_the_run_is_on_disk_with_the_program_the_twin_ran(
 @pytest.mark.slow
 def test_the_report_shows_3d_pictures_of_the_failed_step(
         monitored: tuple[Path, Result]) -> None:
-    out, done = monitored
+    out, _ = monitored
     page = (out / "report.html").read_text()
     figure = page[page.index('<figure id="step-9">'):].split("</figure>")[0]
     if "2-D:" in figure:
