@@ -62,7 +62,8 @@ def test_a_run_stops_when_snapshots_run_out_and_resumes(runner: CliRunner, tmp_p
     out = tmp_path / "out"
     first = _monitor(runner, scenes, out)
     assert first.exit_code == 1
-    assert "status: waiting (no snapshot after step 10)" in first.output
+    assert "status: waiting (no snapshot after step 10: waiting for a snapshot of step " \
+        in first.output
     with sqlite3.connect(out / "world.sqlite") as db:
         assert db.execute("SELECT COUNT(*) FROM step").fetchone()[0] == 9
     second = _monitor(runner, scenes, out, "--resume", "--simulate")
