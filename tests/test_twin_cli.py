@@ -184,5 +184,10 @@ def test_render_draws_a_cell_as_a_png(tmp_path: Path) -> None:
         pytest.skip(f"no OpenGL renderer here: {done.stderr.strip()}")
     assert done.exit_code == 0, done.output + done.stderr
     assert out.read_bytes().startswith(PNG)
+    from .test_json_contract import validate
+
+    doc = json.loads(_kitcomp("render", EXAMPLE, "-o", tmp_path / "j.png", "--json").stdout)
+    validate(doc, "render")
+    assert doc["file"] == str(tmp_path / "j.png") and doc["width"] == 1200
     bad = _kitcomp("render", EXAMPLE, "--highlight", "nothing_1", "-o", tmp_path / "x.png")
     assert bad.exit_code == 2 and "nothing_1" in bad.stderr

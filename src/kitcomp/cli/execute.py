@@ -50,7 +50,7 @@ FAIL_OPTION = click.option(
     "--fail", "fail", metavar="STEP:KIND",
     help="Make this step of the plan fail on the twin: drop (the kinematic twin: the held "
          "object lands beside its destination); with --twin mujoco also misplace[:DX[,DY[,DZ]]]"
-         ", slip, tool-not-attached (docs/twin.md).")
+         ", slip, tool-not-attached (twin.md).")
 POSE_NOISE_OPTION = click.option(
     "--pose-noise", "pose_noise", type=click.FloatRange(0.0, 1.0), metavar="M",
     help="With --twin mujoco: a sensor error of M metres (standard deviation, per axis) in "

@@ -13,9 +13,11 @@ import click
 from kitcomp.cli.common import (
     GOAL_OPTION,
     INIT_OPTION,
+    JSON_OPTION,
     SCENE_OVERRIDE,
     TRUST_OPTION,
     command_cell,
+    echo_json,
     reported,
 )
 from kitcomp.cli.feedback import done
@@ -250,10 +252,11 @@ def _flat(record: StepRecord, scene: Scene, cell: Cell, phase: str) -> tuple[lis
               show_default=True, metavar="W H", help="The picture's size in pixels.")
 @click.option("-o", "--out", "out", type=OUTPUT, required=True, help="The PNG file to write.")
 @TRUST_OPTION
+@JSON_OPTION
 @reported
 def render_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
                    scene: Path | None, highlight: tuple[str, ...], size: tuple[int, int],
-                   out: Path, trust: str) -> None:
+                   out: Path, trust: str, as_json: bool) -> None:
     """Draw a cell in 3-D (MuJoCo's offscreen renderer) as a PNG.
 
     CELL: a cell folder, or ontology files with --init and --goal, as for compile; its own
@@ -283,6 +286,10 @@ def render_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None
     except NoRenderer as e:
         raise KitcompError(f"{e.message()}; nothing drawn") from None
     write_bytes(out, png)
+    if as_json:
+        echo_json({"file": str(out), "width": size[0], "height": size[1],
+                   "highlight": list(highlight)})
+        return
     done(f"{out}: the cell in 3-D, {size[0]} x {size[1]} pixels")
 
 
