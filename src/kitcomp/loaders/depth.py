@@ -5,11 +5,11 @@ no message) somewhere past ten thousand levels; Python's parsers stop at their r
 with an error that names no line. Real ontologies, instance files and plans nest a few tens of
 levels, so anything deeper than `MAX_DEPTH` is refused with the line where it goes too deep.
 
-The count is a vectorised scan (numpy) over the file's brackets or tags, after removing what
-cannot nest: comments, string literals and IRIs. Whatever it cannot tell apart is counted as
-nesting, never skipped, so the scan may over-count but never lets a deep file through; XML the
-quick scan cannot vouch for (a `<` that starts no tag, a `/>` that may sit inside an attribute
-value) is counted exactly by expat before it is refused.
+The count is a scan over the file's tags (XML) or a vectorised one (numpy) over its brackets,
+after removing what cannot nest: comments, string literals and IRIs. Whatever it cannot tell
+apart is counted as nesting, never skipped, so the scan may over-count but never lets a deep
+file through; XML the quick scan cannot vouch for (a `<` that starts no tag, a `/>` that may sit
+inside an attribute value) is counted exactly by expat before it is refused.
 """
 
 from __future__ import annotations
@@ -147,42 +147,31 @@ def _xml_deepest(text: bytes) -> int | None:
     quick count cannot vouch for it.
 
     Every `<` must start a tag (a `>` before the next `<`); `<name` opens, `</` closes, `<!`
-    and `<?` neither. A `/>` closes its tag at once when no other `>` and only one kind of quote,
-    an even number of times, stand between the tag's `<` and it (so it is not inside a value).
+    and `<?` neither. A `/>` closes its tag at once when it is the tag's first `>` and only one
+    kind of quote, an even number of times, stands between the tag's `<` and it (so it is not
+    inside a value). The text is cut at each `<` (bytes.split, no numpy: this runs for every
+    XML file a command reads, and importing numpy would cost more than the scan).
     """
-    import numpy as np
-
-    codes = np.frombuffer(text, np.uint8)
-    lt = np.flatnonzero(codes == ord("<"))
-    gt = np.flatnonzero(codes == ord(">"))
-    if not len(lt):
-        return 0
-    closed_before = np.searchsorted(gt, lt)  # how many `>` precede each `<`
-    if lt[-1] + 1 >= len(codes) or closed_before[-1] >= len(gt) or np.any(
-            np.diff(closed_before) < 1):
-        return None
-    after = codes[lt + 1]
-    closing = after == ord("/")
-    opening = ~closing & (after != ord("!")) & (after != ord("?"))
-    ends = gt[(gt > 0) & (codes[np.maximum(gt - 1, 0)] == ord("/"))]
-    owner = np.searchsorted(lt, ends) - 1
-    ends, owner = ends[owner >= 0], owner[owner >= 0]
-    first_gt = gt[np.minimum(closed_before[owner], len(gt) - 1)]  # the tag's first `>`
-    double = _between(codes, ord('"'), lt[owner], ends)
-    single = _between(codes, ord("'"), lt[owner], ends)
-    quotes_ok = ((single == 0) & (double % 2 == 0)) | ((double == 0) & (single % 2 == 0))
-    empty_tag = opening[owner] & (first_gt == ends) & quotes_ok
-    empty = np.bincount(owner[empty_tag], minlength=len(lt))
-    inside = np.cumsum(opening.astype(np.int64) - closing - empty) + empty
-    return int(inside.max(initial=0))
+    depth = deepest = 0
+    for tag in text.split(b"<")[1:]:
+        end = tag.find(b">")
+        if end < 0:
+            return None
+        kind = tag[:1]
+        if kind == b"/":
+            depth -= 1
+        elif kind not in (b"!", b"?"):
+            depth += 1
+            deepest = max(deepest, depth)
+            if end > 0 and tag[end - 1] == ord("/") and _quotes_even(tag[:end]):
+                depth -= 1
+    return deepest
 
 
-def _between(codes: Any, char: int, starts: Any, ends: Any) -> Any:
-    """How many `char` bytes lie between each start and end offset."""
-    import numpy as np
-
-    found = np.flatnonzero(codes == char)
-    return np.searchsorted(found, ends) - np.searchsorted(found, starts)
+def _quotes_even(tag: bytes) -> bool:
+    """Whether only one kind of quote, an even number of times, stands in `tag`."""
+    double, single = tag.count(b'"'), tag.count(b"'")
+    return (single == 0 and double % 2 == 0) or (double == 0 and single % 2 == 0)
 
 
 def _expat_depth(data: bytes, source: str, label: str) -> None:
