@@ -40,12 +40,14 @@ demo: install check-java
 	tail -1 build/a2b2c1/commands.txt
 
 # check-java first: without Java 17 the planning tests would skip and the run look green.
-# The tests run on every core (pytest-xdist); test-fast leaves out those marked slow.
+# The tests run on every core (pytest-xdist), the ones marked slow first (tests/conftest.py),
+# handed out two at a time so that no core is left with a queue of long ones at the end;
+# test-fast leaves out those marked slow.
 test: install check-java
-	$(BIN)/python -m pytest -n auto
+	$(BIN)/python -m pytest -n auto --maxschedchunk 2
 
 test-fast: install check-java
-	$(BIN)/python -m pytest -n auto -m "not slow"
+	$(BIN)/python -m pytest -n auto --maxschedchunk 2 -m "not slow"
 
 lint: install
 	$(BIN)/ruff check src tests benchmarks

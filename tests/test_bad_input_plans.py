@@ -80,18 +80,25 @@ def test_monitor_checks_the_whole_plan_before_the_first_step(tmp_path: Path) -> 
 # ------------------------------------------------------------------ --resume
 
 
-@pytest.fixture
-def stopped(tmp_path: Path) -> tuple[Path, Path]:
+@pytest.fixture(scope="module")
+def stopped_once(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
     """A run stopped after step 4 (the snapshots ran out): (scenes folder, output folder)."""
-    scenes = tmp_path / "scenes"
+    scenes = tmp_path_factory.mktemp("stopped") / "scenes"
     scenes.mkdir()
     for snapshot in sorted(RUN.glob("*.json"))[:5]:
         shutil.copy(snapshot, scenes)
-    out = tmp_path / "out"
+    out = scenes.parent / "out"
     result = invoke(["monitor", EXAMPLE, "--scenes", scenes, "--plan", PLAN, "-o", out])
     assert result.exit_code == 1, result.stderr
     assert "no snapshot after step 5" in result.stdout
     return scenes, out
+
+
+@pytest.fixture
+def stopped(stopped_once: tuple[Path, Path], tmp_path: Path) -> tuple[Path, Path]:
+    """The stopped run's scenes and a copy of its output folder, for a test to change."""
+    scenes, out = stopped_once
+    return scenes, Path(shutil.copytree(out, tmp_path / "out"))
 
 
 def _resume(scenes: Path, out: Path, *extra: object) -> object:

@@ -120,6 +120,7 @@ def _crowded(tmp_path: Path, extra: int) -> Path:
     return _write(doc, tmp_path / "crowded.json")
 
 
+@pytest.mark.slow
 def test_a_12000_object_scene_is_checked_or_refused_never_exhausts_memory(tmp_path: Path) -> None:
     scene = _crowded(tmp_path, 12_000)
     listed = run(["check-predicates", scene], timeout=300)

@@ -142,6 +142,7 @@ def test_agrees_with_unified_planning_on_the_planners_plans(
         assert validate(model, steps) is None, label
 
 
+@pytest.mark.slow
 def test_agrees_with_unified_planning_on_broken_plans(
         planned: list[tuple[str, Compiled, tuple[PlanStep, ...]]]) -> None:
     disagreements = []
