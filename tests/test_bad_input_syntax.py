@@ -9,6 +9,8 @@ parsers' own error reports become `line L, column C: ...`.
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -320,3 +322,15 @@ def test_a_non_ascii_iri_prefix_in_owlxml_is_refused_not_a_panic(tmp_path: Path)
             line_of(init, "kit_\u00e4:"),
             ("the IRI prefix 'kit_\u00e4' holds a character that is not ASCII",))
     nothing_in(tmp_path / "out")
+
+
+def test_the_xml_depth_scan_needs_no_numpy() -> None:
+    """Every XML file a command reads is scanned; for a small cell's files the scan must not
+    cost numpy's import (`kitcomp plan` pays it before its planner gets the problem)."""
+    code = ("import sys; from pathlib import Path; from kitcomp.loaders.depth import check_depth; "
+            "[check_depth(p.read_bytes(), 'owlxml' if p.parent.name == 'a2b2c1' else 'rdfxml', p)"
+            " for p in map(Path, sys.argv[1:])]; print('numpy' in sys.modules)")
+    files = [EXAMPLE / "init.owl", EXAMPLE / "goal.owl", ONTOLOGIES / "soap.owl"]
+    done = subprocess.run([sys.executable, "-c", code, *map(str, files)], capture_output=True,
+                          text=True, check=True)
+    assert done.stdout.strip() == "False"
