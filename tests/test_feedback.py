@@ -91,3 +91,35 @@ def test_nists_warnings_are_one_line_per_kind_and_v_lists_each(tmp_path: Path) -
                for ln in lines]
     assert sum(counted) == len(every)
     assert sum("is declared in kit_1 by its location" in ln for ln in lines) == 1
+
+
+PLAN = RUN / "plan.txt"
+
+
+def test_simulate_says_what_the_failure_it_injected_did(tmp_path: Path) -> None:
+    """`simulate --fail 9:drop` said only how many snapshots it wrote."""
+    out = tmp_path / "run"
+    args = ["simulate", str(EXAMPLE), "--scene", str(SCENE), "--plan", str(PLAN), "-o", str(out)]
+    result = CliRunner().invoke(main, [*args, "--fail", "9:drop"])
+    assert result.exit_code == 0, result.stderr
+    step = PLAN.read_text(encoding="utf-8").splitlines()[8].split(" ", 1)[1]
+    assert step.startswith("(put-part robot_1 part_a_1 ")
+    assert result.stderr.splitlines() == [
+        f"kitcomp: step 9 {step}: part_a_1 dropped, as --fail 9:drop asked; "
+        f"{out / '009-put-part.json'} shows where it fell"]
+    quiet = CliRunner().invoke(main, [*args, "--fail", "9:drop", "-q"])
+    assert quiet.exit_code == 0 and quiet.stderr == "" and quiet.stdout == ""
+
+
+def test_simulate_refuses_a_drop_where_nothing_is_put_down(tmp_path: Path) -> None:
+    """A drop injected into a step that puts nothing down changed nothing, yet its snapshot
+    said "FAILED: dropped"."""
+    out = tmp_path / "run"
+    result = CliRunner().invoke(main, ["simulate", str(EXAMPLE), "--scene", str(SCENE), "--plan",
+                                       str(PLAN), "--fail", "8:drop", "-o", str(out)])
+    assert result.exit_code == 2
+    assert result.stderr.splitlines() == [
+        "kitcomp: --fail 8:drop: step 8 (take-part robot_1 part_a_1 part_a_tray part_gripper "
+        "work_table_1 kit_a2b2c1) puts nothing down; a drop needs a step that puts down what "
+        "the robot holds"]
+    assert not out.exists()

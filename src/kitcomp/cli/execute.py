@@ -33,6 +33,7 @@ from kitcomp.errors import KitcompError, LoadError
 if TYPE_CHECKING:
     from kitcomp.execution.monitor import Scenes
     from kitcomp.execution.records import StepRecord
+    from kitcomp.model import PlanStep
     from kitcomp.model.cell import Cell
     from kitcomp.model.knowledge import Knowledge
 
@@ -95,9 +96,14 @@ def simulate_command(paths: tuple[Path, ...], init: Path | None, goal: Path | No
     texts = {"000-initial.json": json.dumps(scene_json(twin.scene, "initial"), indent=1)}
     chosen = steps[:limit] if limit is not None else steps
     snapshots: list[dict[str, Any]] = []
+    injected = ""
+    held = twin.held
     for number, step, after in simulate(twin, chosen, fail_step, failure):
         note = f"after {step.text()}" + (" (FAILED: dropped)" if number == fail_step else "")
         name = f"{number:03d}-{step.action}.json"
+        if number == fail_step:
+            injected = _dropped(fail or "", number, step, held, twin.held, out / name)
+        held = twin.held
         texts[name] = json.dumps(scene_json(after, note), indent=1)
         snapshots.append({"number": number, **step.to_json(), "file": str(out / name),
                           "failure": failure if number == fail_step else None})
@@ -107,7 +113,20 @@ def simulate_command(paths: tuple[Path, ...], init: Path | None, goal: Path | No
         echo_json({"out": str(out), "initial": str(out / "000-initial.json"),
                    "snapshots": snapshots, "plan": [s.to_json() for s in steps]})
         return
+    if injected:
+        say(injected)
     done(f"{out}: {len(texts) - 1} snapshots for {len(steps)} plan steps")
+
+
+def _dropped(fail: str, number: int, step: PlanStep, before: str | None, after: str | None,
+             snapshot: Path) -> str:
+    """What `--fail N:drop` did at step `number`, said for the user; KitcompError when the step
+    put nothing down (the robot held nothing, or holds it still), so nothing could drop."""
+    if before is None or after == before:
+        raise KitcompError(f"--fail {fail}: step {number} {step.text()} puts nothing down; a "
+                           "drop needs a step that puts down what the robot holds")
+    return (f"kitcomp: step {number} {step.text()}: {before} dropped, as --fail {fail} asked; "
+            f"{snapshot} shows where it fell")
 
 
 def _is_snapshot(name: str) -> bool:
