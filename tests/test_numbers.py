@@ -53,6 +53,12 @@ def test_a_comparison_prints_its_number_exactly_not_rounded() -> None:
     ("-INF", "'-INF' is not a finite number"),
     ("four", "'four' is not a number"),
     ("1e999999999", "beyond the largest number a planner holds"),
+    ("1e5000", "'1e5000' is beyond the largest number a planner holds"),
+    # past Python's 4,300 digits for int(): its ValueError told of sys.set_int_max_str_digits
+    ("9" * 5000, "'99999999999999999999...99999999 \\(5000 characters\\)' is beyond the largest"),
+    ("0." + "1" * 5000, "has more digits than a planner's numbers hold"),
+    ("1e" + "9" * 5000, "is beyond the largest number a planner holds"),
+    ("1e-" + "9" * 5000, "is closer to 0 than a planner's numbers reach"),
 ])
 def test_what_is_no_finite_number_is_refused(written: str, why: str) -> None:
     with pytest.raises(ValueError, match=why):

@@ -55,18 +55,33 @@ def exact(value: int | float | Fraction | Decimal | str) -> Number:
 def _text(text: str) -> Number:
     found = _DECIMAL.fullmatch(text.strip())
     if found is None or not (found.group(2) or found.group(3)):
-        shown = text.strip()
-        plain = shown.lower().lstrip("+-")
+        written = text.strip()
+        plain = written.lower().lstrip("+-")
         if plain in ("nan", "inf", "infinity"):
-            raise ValueError(f"{shown!r} is not a finite number")
-        raise ValueError(f"{shown[:40]!r} is not a number")
+            raise ValueError(f"{written!r} is not a finite number")
+        raise ValueError(f"{written[:40]!r} is not a number")
     sign, whole, fraction, exponent = found.groups()
     digits = (whole or "") + (fraction or "")
+    _refuse_long(text, whole or "", digits, exponent or "0")
     shift = int(exponent or 0) - len(fraction or "")
     if abs(shift) > MAX_EXPONENT + len(digits):
-        raise ValueError(f"{text.strip()[:40]!r} is beyond the largest number a planner holds")
+        raise ValueError(f"{shown(text)} is beyond the largest number a planner holds")
     magnitude = Fraction(int(digits)) * Fraction(10) ** shift
     return _normal(-magnitude if sign == "-" else magnitude)
+
+
+def _refuse_long(text: str, whole: str, digits: str, exponent: str) -> None:
+    """ValueError for a number whose digits or exponent are too long to be worth reading (and
+    longer than Python's int() reads): none is a number a double holds as written."""
+    if len(exponent.lstrip("+-").lstrip("0")) > len(str(MAX_EXPONENT)):
+        raise ValueError(f"{shown(text)} " + ("is closer to 0 than a planner's numbers reach"
+                                              if exponent.startswith("-") else
+                                              "is beyond the largest number a planner holds"))
+    if len(digits.strip("0")) <= MAX_EXPONENT:
+        return
+    if len(whole.lstrip("0")) + int(exponent) > MAX_EXPONENT:
+        raise ValueError(f"{shown(text)} is beyond the largest number a planner holds")
+    raise ValueError(f"{shown(text)} has more digits than a planner's numbers hold")
 
 
 def _normal(value: Fraction) -> Number:
