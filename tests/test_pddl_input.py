@@ -78,16 +78,23 @@ def test_a_domain_action_over_an_undeclared_predicate_is_bad_input(
             ("uses predicate robot-empty-ish, which the domain does not declare",))
 
 
-def test_a_number_no_planner_holds_is_bad_input(pddl: tuple[Path, Path],
-                                                tmp_path: Path) -> None:
+@pytest.mark.parametrize(("written", "said"), [
+    ("9" * 400, "beyond the largest number a planner holds"),
+    # the reader took it as a double (0.30000000000000004), not as written
+    ("0.30000000000000005", "has more digits than a planner's numbers hold"),
+    ("9" * 5000, "beyond the largest number a planner holds"),
+])
+def test_a_number_no_planner_holds_is_bad_input(pddl: tuple[Path, Path], written: str,
+                                                said: str, tmp_path: Path) -> None:
     domain, problem = pddl
     text = problem.read_text(encoding="utf-8")
     found = re.search(r"\(= \(capacity-kit [^)]*\) (\d+)\)", text)
     assert found
     bad = tmp_path / "huge.pddl"
-    bad.write_text(text[:found.start(1)] + "9" * 400 + text[found.end(1):], encoding="utf-8")
+    bad.write_text(text[:found.start(1)] + written + text[found.end(1):], encoding="utf-8")
     result = invoke(["plan", "--domain", domain, "--problem", bad])
-    refused(result, bad, None, ("beyond the largest number a planner holds",))
+    refused(result, bad, f"line {text[:found.start(1)].count(chr(10)) + 1}", (said,))
+
 
 
 @needs_java

@@ -133,8 +133,16 @@ def _parser(start: str) -> Any:
     from pddl.parser.domain import DomainTransformer
     from pddl.parser.problem import ProblemTransformer
 
+    class ExactDomain(DomainTransformer):  # type: ignore[misc]
+        def num_literal(self, args: list[Any]) -> Any:
+            return args[0]  # the token: the number as written (not a float) and its line
+
+    class ExactProblem(ProblemTransformer):  # type: ignore[misc]
+        def num_literal(self, args: list[Any]) -> Any:
+            return args[0]
+
     grammar = GRAMMAR_FILE.read_text(encoding="utf-8")
-    transformer = DomainTransformer() if start == "domain" else ProblemTransformer()
+    transformer = ExactDomain() if start == "domain" else ExactProblem()
     options: dict[str, Any] = {"parser": "lalr", "import_paths": [PARSERS_DIRECTORY],
                                "start": start, "transformer": transformer}
     kept = _grammar_file(grammar, start)
@@ -259,14 +267,17 @@ def _numeric(expr: Any, where: str) -> Numeric:
 
 
 def _number(value: Any, where: str) -> Number:
-    """A number of the text, exactly; LoadError for one a planner cannot hold as written."""
+    """A number of the text (its token, as written), exactly; LoadError naming its line for one
+    a planner cannot hold as written."""
+    line = getattr(value, "line", None)
+    at = f"line {line}: " if isinstance(line, int) else ""
     try:
-        found = exact(value)
+        found = exact(str(value))
     except ValueError as e:
-        raise _fail(str(e), where) from None
+        raise _fail(f"{at}{e}", where) from None
     wrong = unholdable(found)
     if wrong:
-        raise _fail(f"the number {shown(str(value))} {wrong}", where)
+        raise _fail(f"{at}the number {shown(str(value))} {wrong}", where)
     return found
 
 
