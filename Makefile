@@ -3,7 +3,7 @@ PYTHON ?= python3
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: install demo test test-fast lint bench clean check-java
+.PHONY: install demo test test-fast fuzz lint bench clean check-java
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -46,6 +46,12 @@ test: install check-java
 
 test-fast: install check-java
 	$(BIN)/python -m pytest -n auto -m "not slow"
+
+# The property test of damaged input with FUZZ_EXAMPLES random examples per file (the suite
+# draws a few fixed ones).
+FUZZ_EXAMPLES ?= 300
+fuzz: install
+	KITCOMP_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(BIN)/python -m pytest -n auto tests/test_fuzz.py
 
 lint: install
 	$(BIN)/ruff check src tests benchmarks

@@ -13,7 +13,7 @@ is one line (warnings aside) with no traceback.
 
 The commands run in one worker process (tests/fuzzing.py), so that a crash is seen and named.
 Examples are drawn deterministically and their number is bounded, to keep the suite fast;
-KITCOMP_FUZZ_EXAMPLES=N draws N random ones per file instead.
+KITCOMP_FUZZ_EXAMPLES=N draws N random ones per file instead (`make fuzz`: 300).
 """
 
 from __future__ import annotations
