@@ -258,3 +258,18 @@ def test_convert_says_what_nists_soap_xml_is() -> None:
                        ("NIST's SOAP XML", "a domain, not an instance file",
                         "compile and plan read this file as it is"))
         assert "already" not in line
+
+
+def test_no_java_is_a_planner_error_as_the_readme_says(tmp_path: Path) -> None:
+    """A missing Java was kind "planning" with exit 2 under --json, while the README's table
+    gave 5 for a planner that cannot run here: both are 5 now, and the README says so."""
+    env = {**os.environ, "PATH": str(tmp_path)}  # no java on it
+    for extra in ([], ["--json"]):
+        done = subprocess.run([sys.executable, "-m", "kitcomp.cli", "plan", str(EXAMPLE),
+                               *extra], capture_output=True, text=True, env=env, timeout=300)
+        assert done.returncode == 5, done.stderr
+        assert done.stderr.splitlines()[-1].startswith("kitcomp: java not found: the ENHSP "
+                                                       "planner needs Java 17")
+    assert json.loads(done.stdout)["error"]["kind"] == "planning"
+    readme = (Path(__file__).parents[1] / "README.md").read_text(encoding="utf-8")
+    assert "`5` planner error (or a planner that cannot run here, such as no Java 17)" in readme

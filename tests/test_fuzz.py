@@ -1,15 +1,17 @@
 """Property: any damage to a shipped input file is refused cleanly or read.
 
 Every input file kitcomp ships (the example cell in OWL and XML, the ontologies, the scenes and
-the workstation file), a plan (text and JSON) and a stored run (the monitor's world model) is
-damaged and fed to the command that reads it: `compile` (ontologies, init and goal files),
-`check-predicates` (scenes), `commands` (plans) or `monitor --resume` (checkpoints). The damage
-is a cut, flipped bytes, a number replaced by a hostile one (NaN, inf, 1e400, a 400-digit
-integer, ...), a name replaced by a hostile one (a PDDL keyword, a type name, non-ASCII, empty,
-10,000 characters) or nesting 300 to 3,000 levels deep inserted in the file's own brackets. The
-command may succeed (a changed comment changes nothing) or refuse the file, but only with exit
-status 0, 1 or 2: never an internal error (3) or a signal (a native parser crashing). A refusal
-is one line (warnings aside) with no traceback.
+the workstation file), a plan (text and JSON), the example's PDDL and a stored run (the
+monitor's world model) is damaged and fed to the command that reads it: `compile` (ontologies,
+init and goal files), `check-predicates` (scenes), `commands` (plans), `plan --domain
+--problem` (PDDL) or `monitor --resume` (checkpoints). The damage is a cut, flipped bytes, a
+number replaced by a hostile one (NaN, inf, 1e400, a 400-digit integer, ...), a name replaced
+by a hostile one (a PDDL keyword, a type name, non-ASCII, empty, 10,000 characters) or nesting
+300 to 3,000 levels deep inserted in the file's own brackets. The command may succeed (a
+changed comment changes nothing) or refuse the file, but only with exit status 0, 1 or 2 (and 4,
+the planner's time-out): never an internal error (3), a planner error (5: what the reader let
+through made the planner fail) or a signal (a native parser crashing). A refusal is one line
+(warnings aside) with no traceback.
 
 The commands run in one worker process (tests/fuzzing.py), so that a crash is seen and named.
 Examples are drawn deterministically and their number is bounded, to keep the suite fast;
@@ -31,7 +33,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from .conftest import EXAMPLE, ONTOLOGIES
+from .conftest import EXAMPLE, ONTOLOGIES, needs_java
 from .fuzzing import Worker
 
 ONTOLOGY_FILES = [ONTOLOGIES / n for n in ("kitting.owl", "soap.owl", "fmea.owl")]
@@ -105,8 +107,8 @@ def _kind(path: Path) -> str:
     return {".json": "json", ".xml": "xml", ".owl": "owl", ".txt": "plan"}[path.suffix]
 
 
-def _clean(code: int, stderr: str, file: Path) -> None:
-    assert code in (0, 1, 2), f"{file.name}: exit status {code}; stderr: {stderr!r}"
+def _clean(code: int, stderr: str, file: Path, also: tuple[int, ...] = ()) -> None:
+    assert code in (0, 1, 2, *also), f"{file.name}: exit status {code}; stderr: {stderr!r}"
     assert "Traceback" not in stderr and "internal error" not in stderr, stderr
     assert all(ln.startswith("kitcomp") for ln in stderr.splitlines()), f"noise: {stderr!r}"
     if code == 2:
@@ -188,6 +190,40 @@ def test_commands_survives_a_damaged_plan(name: str, worker: Worker, tmp_path: P
         out.unlink(missing_ok=True)
 
     case()
+
+
+@pytest.fixture(scope="module")
+def pddl_files(tmp_path_factory: pytest.TempPathFactory) -> dict[str, bytes]:
+    """The example's domain.pddl and problem.pddl, as `compile` writes them."""
+    from kitcomp.api import emit_domain, emit_problem, load
+
+    model = load(EXAMPLE)
+    return {"domain.pddl": emit_domain(model).encode(),
+            "problem.pddl": emit_problem(model).encode()}
+
+
+@needs_java
+@pytest.mark.parametrize("name", ["domain.pddl", "problem.pddl"])
+def test_plan_survives_damaged_pddl(name: str, pddl_files: dict[str, bytes], worker: Worker,
+                                    tmp_path: Path) -> None:
+    """PDDL given with --domain/--problem: kitcomp's reader refuses what the planner would crash
+    on or misread, so the planner only sees files it can plan (or time out on: exit 4)."""
+    @settings(FUZZ, max_examples=SOAK or 6)
+    @given(hostile(pddl_files[name], "pddl"))
+    def case(data: bytes) -> None:
+        files = {n: tmp_path / n for n in pddl_files}
+        for other, text in pddl_files.items():
+            files[other].write_bytes(data if other == name else text)
+        outcome = worker.run(["plan", "--domain", files["domain.pddl"], "--problem",
+                              files["problem.pddl"], "--timeout", PDDL_TIMEOUT, "-q"])
+        _clean(outcome.code, outcome.stderr, files[name], also=(4,))
+
+    case()
+
+
+#: Seconds the planner may take on a damaged PDDL problem the reader accepted (the example plans
+#: in about a second).
+PDDL_TIMEOUT = 20
 
 
 @pytest.fixture(scope="module")

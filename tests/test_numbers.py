@@ -223,3 +223,18 @@ def test_a_number_no_planner_holds_in_pddl_is_bad_input(tmp_path: Path) -> None:
                        encoding="utf-8")
     refused(invoke(["plan", "--domain", domain, "--problem", problem]), problem, None,
             ("is beyond the largest number a planner holds",))
+
+
+@pytest.mark.parametrize("written", ["NaN", "1e400"])
+def test_a_number_no_planner_holds_in_an_action_is_bad_input(written: str,
+                                                             tmp_path: Path) -> None:
+    """NaN in put-part's increase planned to exit 1 "unsolvable"."""
+    files = _cell(tmp_path, "0.3")
+    soap = files[1].read_text(encoding="utf-8")
+    assert soap.count(">0.1<") == 1
+    files[1].write_text(soap.replace(">0.1<", f">{written}<"), encoding="utf-8")
+    out = tmp_path / "out"
+    refused(invoke(["compile", *files[:2], "--init", files[2], "--goal", files[3], "-o", out]),
+            files[1], "<https://kitcomp.org/ontologies/soap#put-part.eff.increase.quantity-kit>",
+            (f"hasFunction_Value {written!r}",))
+    nothing_in(out)
