@@ -258,10 +258,19 @@ def test_shipped_failure_modes_cover_the_seed(knowledge: Knowledge) -> None:
         assert m.rpn == m.severity * m.occurrence * m.detection
 
 
-def test_bad_failure_mode_rating_is_refused(tmp_path: Path, runner: CliRunner) -> None:
+@pytest.mark.parametrize(("rating", "said"), [
+    ("11", "hasFailureMode_Severity '11' is not a whole number from 1 to 10"),
+    ("2.5", "hasFailureMode_Severity value '2.5' is not a valid xsd:positiveInteger"),
+    # a rating is no planner's number: it was refused as "beyond the largest number a planner
+    # holds" (an OverflowError, exit 3, before numbers were exact)
+    ("9" * 400, "'99999999999999999999...99999999 (400 characters)' is not a whole number"),
+    ("NaN", "hasFailureMode_Severity value 'NaN' is not a valid xsd:positiveInteger"),
+])
+def test_bad_failure_mode_rating_is_refused(rating: str, said: str, tmp_path: Path,
+                                            runner: CliRunner) -> None:
     text = (ONTOLOGIES / "fmea.owl").read_text()
-    broken = text.replace(">8</fmea:hasFailureMode_Severity>", ">11</fmea:hasFailureMode_Severity>",
-                          1)
+    broken = text.replace(">8</fmea:hasFailureMode_Severity>",
+                          f">{rating}</fmea:hasFailureMode_Severity>", 1)
     assert broken != text
     (tmp_path / "fmea.owl").write_text(broken)
     result = runner.invoke(main, [
@@ -269,4 +278,4 @@ def test_bad_failure_mode_rating_is_refused(tmp_path: Path, runner: CliRunner) -
         "--ontology", str(ONTOLOGIES / "kitting.owl"), "--ontology", str(ONTOLOGIES / "soap.owl"),
         "--ontology", str(tmp_path / "fmea.owl")])
     assert result.exit_code == 2
-    assert "fmea.owl" in result.stderr and "from 1 to 10" in result.stderr
+    assert "fmea.owl" in result.stderr and said in result.stderr, result.stderr

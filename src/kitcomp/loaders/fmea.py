@@ -11,7 +11,6 @@ from kitcomp.loaders.plan import parse_step
 from kitcomp.loaders.schema import Schema
 from kitcomp.model import Domain, Literal, PlanStep
 from kitcomp.model.fmea import FailureMode
-from kitcomp.model.numbers import number_text
 from kitcomp.model.semantics import Inapplicable, Semantics
 
 FMEA = "https://kitcomp.org/ontologies/fmea#"
@@ -32,13 +31,8 @@ def _one_string(schema: Schema, iri: str, name: str, required: bool = True) -> s
 
 
 def _rating(schema: Schema, iri: str, name: str) -> int:
-    value = occ.number(schema.graph, iri, FMEA + f"hasFailureMode_{name}",
-                       f"hasFailureMode_{name}")
-    if value != int(value) or not 1 <= value <= 10:
-        raise ModelError(f"hasFailureMode_{name} {number_text(value)} is not a whole number "
-                         "from 1 to 10",
-                         schema.where(iri))
-    return int(value)
+    return occ.whole_number(schema.graph, iri, FMEA + f"hasFailureMode_{name}",
+                            f"hasFailureMode_{name}", 1, 10)
 
 
 def _revealing(schema: Schema, iri: str, action: str, phase: str,

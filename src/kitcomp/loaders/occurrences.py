@@ -166,10 +166,29 @@ def _one(graph: Graph, iri: str, prop: str, label: str) -> Lit:
 def number(graph: Graph, iri: str, prop: str, label: str) -> Number:
     """The single numeric value of `prop` on `iri`, exactly as written; refused when it is no
     finite number or one a planner cannot hold (kitcomp.model.numbers)."""
+    return checked_number(_written(graph, iri, prop, label), label, where(graph, iri))
+
+
+def whole_number(graph: Graph, iri: str, prop: str, label: str, low: int, high: int) -> int:
+    """The single value of `prop` on `iri`, a whole number from `low` to `high` (a rating, no
+    planner's number: read exactly however many digits it has, then checked)."""
+    written = _written(graph, iri, prop, label)
+    try:
+        value = exact(written)
+    except ValueError as e:
+        raise ModelError(f"{label} {e}", where(graph, iri)) from None
+    if not isinstance(value, int) or not low <= value <= high:
+        raise ModelError(f"{label} {shown(str(written))} is not a whole number from {low} to "
+                         f"{high}", where(graph, iri))
+    return value
+
+
+def _written(graph: Graph, iri: str, prop: str, label: str) -> str | int | float:
+    """The single numeric value of `prop` on `iri` as written (or as read, if no text)."""
     found = _one(graph, iri, prop, label)
     if isinstance(found.value, bool):
         raise ModelError(f"{label} must be a number, not {found.value}", where(graph, iri))
-    return checked_number(found.lexical or found.value, label, where(graph, iri))
+    return found.lexical or found.value
 
 
 def checked_number(value: str | int | float, label: str, at: str) -> Number:
