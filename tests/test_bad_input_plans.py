@@ -202,7 +202,21 @@ TAMPERED: dict[str, tuple[Callable[[Path], None], str]] = {
                       "step 1 comes after step 2"),
     "record mode": (lambda p: _in_db(p, lambda db: _record(db, 1, "failure_modes", [{}])),
                     "failure_modes[0] must contain"),
+    # found by the fuzz: SQLite's message quoted the damaged schema's bytes, which were no UTF-8
+    # (a UnicodeDecodeError, exit 3) or held a character that splits a line (two lines)
+    "schema bytes": (lambda p: _bytes(p, b"PRIMARY KEY", b"PRIMARY KE\xeb"),
+                     'malformed database schema (step) - near "KE\ufffd": syntax error'),
+    "schema control": (lambda p: _bytes(p, b"tablecheckpointcheckpoint",
+                                        b"table\x1eheckpointcheckpoint"),
+                       "malformed database schema (\\x1eheckpoint)"),
 }
+
+
+def _bytes(path: Path, old: bytes, new: bytes) -> None:
+    """The first `old` in the file's bytes replaced by `new` (as long)."""
+    data = path.read_bytes()
+    assert old in data and len(old) == len(new)
+    path.write_bytes(data.replace(old, new, 1))
 
 
 def _value(text: str) -> Callable[[dict], str]:

@@ -297,7 +297,7 @@ def _integrity(path: Path) -> bool:
             sound = [r[0] for r in con.execute("PRAGMA integrity_check")] == ["ok"]
         con.close()
         return sound
-    except sqlite3.DatabaseError:
+    except (sqlite3.DatabaseError, UnicodeDecodeError):  # a message quoting damaged bytes
         return False
 
 

@@ -17,8 +17,18 @@ class KitcompError(Exception):
         super().__init__(self.message())
 
     def message(self) -> str:
-        """The one-line form: `where: what`."""
-        return f"{self.where}: {self.what}" if self.where else self.what
+        """The one-line form: `where: what`. A character that would break the line or hide
+        (a newline, a control character read from a damaged file) is written as its escape."""
+        return one_line(f"{self.where}: {self.what}" if self.where else self.what)
+
+
+def one_line(text: str) -> str:
+    """`text` with every character that is not printable (newlines, tabs, control characters,
+    line and paragraph separators) written as its Python escape: `\\x1e`, `\\n`."""
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii")
+                   for c in text)
 
 
 class LoadError(KitcompError):

@@ -81,8 +81,8 @@ class Store:
         _vet(path)
         try:
             db = sqlite3.connect(path.resolve().as_uri() + "?mode=rw", uri=True)
-        except sqlite3.Error as e:
-            raise KitcompError(f"not a world model database: {e}", str(path)) from None
+        except (sqlite3.Error, UnicodeDecodeError) as e:
+            raise KitcompError(f"not a world model database: {_said(e)}", str(path)) from None
         return cls(path, db)
 
     def save(self, record: StepRecord | None, checkpoint: dict[str, Any]) -> None:
@@ -130,8 +130,8 @@ class Store:
     def _rows(self, query: str) -> list[tuple[Any, ...]]:
         try:
             return list(self.db.execute(query))
-        except sqlite3.Error as e:
-            raise KitcompError(f"the world model database is damaged: {e}",
+        except (sqlite3.Error, UnicodeDecodeError) as e:
+            raise KitcompError(f"the world model database is damaged: {_said(e)}",
                                str(self.path)) from None
 
     def _damaged(self, what: str, error: Exception) -> KitcompError:
@@ -151,11 +151,19 @@ def _vet(path: Path) -> None:
             _check_objects(objects, str(path))
             problems = [" ".join(str(r[0]).replace("*** in database main ***", "").split())
                         for r in db.execute("PRAGMA integrity_check(1)")]
-    except sqlite3.Error as e:
-        raise KitcompError(f"not a world model database: {e}", str(path)) from None
+    except (sqlite3.Error, UnicodeDecodeError) as e:
+        raise KitcompError(f"not a world model database: {_said(e)}", str(path)) from None
     if problems != ["ok"]:
         raise KitcompError(f"the world model database is damaged (SQLite's integrity check: "
                            f"{'; '.join(problems)[:160]}); {_START_AGAIN}", str(path))
+
+
+def _said(error: sqlite3.Error | UnicodeDecodeError) -> str:
+    """SQLite's message. It may quote a damaged file's bytes: when they are no UTF-8, Python's
+    sqlite3 raises UnicodeDecodeError for the message itself, which is decoded here."""
+    if isinstance(error, UnicodeDecodeError):
+        return bytes(error.object).decode("utf-8", "replace")
+    return str(error)
 
 
 def _check_objects(objects: list[tuple[str, str, str]], where: str) -> None:
