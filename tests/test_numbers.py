@@ -53,6 +53,12 @@ def test_a_comparison_prints_its_number_exactly_not_rounded() -> None:
     ("-INF", "'-INF' is not a finite number"),
     ("four", "'four' is not a number"),
     ("1e999999999", "beyond the largest number a planner holds"),
+    ("1e5000", "'1e5000' is beyond the largest number a planner holds"),
+    # past Python's 4,300 digits for int(): its ValueError told of sys.set_int_max_str_digits
+    ("9" * 5000, "'99999999999999999999...99999999 \\(5000 characters\\)' is beyond the largest"),
+    ("0." + "1" * 5000, "has more digits than a planner's numbers hold"),
+    ("1e" + "9" * 5000, "is beyond the largest number a planner holds"),
+    ("1e-" + "9" * 5000, "is closer to 0 than a planner's numbers reach"),
 ])
 def test_what_is_no_finite_number_is_refused(written: str, why: str) -> None:
     with pytest.raises(ValueError, match=why):
@@ -217,3 +223,18 @@ def test_a_number_no_planner_holds_in_pddl_is_bad_input(tmp_path: Path) -> None:
                        encoding="utf-8")
     refused(invoke(["plan", "--domain", domain, "--problem", problem]), problem, None,
             ("is beyond the largest number a planner holds",))
+
+
+@pytest.mark.parametrize("written", ["NaN", "1e400"])
+def test_a_number_no_planner_holds_in_an_action_is_bad_input(written: str,
+                                                             tmp_path: Path) -> None:
+    """NaN in put-part's increase planned to exit 1 "unsolvable"."""
+    files = _cell(tmp_path, "0.3")
+    soap = files[1].read_text(encoding="utf-8")
+    assert soap.count(">0.1<") == 1
+    files[1].write_text(soap.replace(">0.1<", f">{written}<"), encoding="utf-8")
+    out = tmp_path / "out"
+    refused(invoke(["compile", *files[:2], "--init", files[2], "--goal", files[3], "-o", out]),
+            files[1], "<https://kitcomp.org/ontologies/soap#put-part.eff.increase.quantity-kit>",
+            (f"hasFunction_Value {written!r}",))
+    nothing_in(out)

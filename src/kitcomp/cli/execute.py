@@ -43,6 +43,7 @@ from kitcomp.errors import KitcompError, LoadError
 if TYPE_CHECKING:
     from kitcomp.execution.monitor import Scenes
     from kitcomp.execution.records import StepRecord
+    from kitcomp.model import PlanStep
     from kitcomp.model.cell import Cell
     from kitcomp.model.knowledge import Knowledge
 
@@ -126,14 +127,22 @@ def simulate_command(paths: tuple[Path, ...], init: Path | None, goal: Path | No
                            f"simulated (1 to {run_steps})")
     chosen = steps[:limit] if limit is not None else steps
     snapshots: list[dict[str, Any]] = []
+    injected = ""
     if twin == "mujoco":
         runs, initial = simulate_physics(cell, steps, len(chosen), faults, pose_noise or 0.0)
     else:
         kinematic = twin_for(cell, start_scene(cell), model.problem.init)
         initial = scene_json(kinematic.scene, "initial")
-        runs = ((n, s, scene_json(a, f"after {s.text()}" + (
-            " (FAILED: dropped)" if n == fail_step else "")))
-            for n, s, a in simulate(kinematic, chosen, fail_step, str(failure)))
+        ran: list[tuple[int, PlanStep, dict[str, Any]]] = []
+        held = kinematic.held
+        for n, s, after in simulate(kinematic, chosen, fail_step, str(failure)):
+            if n == fail_step:
+                injected = _dropped(fail or "", n, s, held, kinematic.held,
+                                    out / f"{n:03d}-{s.action}.json")
+            held = kinematic.held
+            ran.append((n, s, scene_json(after, f"after {s.text()}" + (
+                " (FAILED: dropped)" if n == fail_step else ""))))
+        runs = iter(ran)
     texts = {"000-initial.json": json.dumps(initial, indent=1)}
     for number, step, doc in runs:
         name = f"{number:03d}-{step.action}.json"
@@ -146,7 +155,20 @@ def simulate_command(paths: tuple[Path, ...], init: Path | None, goal: Path | No
         echo_json({"out": str(out), "initial": str(out / "000-initial.json"),
                    "snapshots": snapshots, "plan": [s.to_json() for s in steps]})
         return
+    if injected:
+        say(injected)
     done(f"{out}: {len(texts) - 1} snapshots for {len(steps)} plan steps")
+
+
+def _dropped(fail: str, number: int, step: PlanStep, before: str | None, after: str | None,
+             snapshot: Path) -> str:
+    """What `--fail N:drop` did at step `number`, said for the user; KitcompError when the step
+    put nothing down (the robot held nothing, or holds it still), so nothing could drop."""
+    if before is None or after == before:
+        raise KitcompError(f"--fail {fail}: step {number} {step.text()} puts nothing down; a "
+                           "drop needs a step that puts down what the robot holds")
+    return (f"kitcomp: step {number} {step.text()}: {before} dropped, as --fail {fail} asked; "
+            f"{snapshot} shows where it fell")
 
 
 def _is_snapshot(name: str) -> bool:
