@@ -329,13 +329,16 @@ def _read_shape(shape: dict[str, Any], i: int, name: str, ctx: _Ctx) -> Shape:
                        _float(params["height"]), base)
         if kind == "cylinder":
             return Cylinder(_float(params["radius"]), _float(params["height"]), base)
-        return Mesh(_mesh_vertices(str(params["file"]), ctx.where(f"{path}.file", name), ctx))
+        scale = _float(params.get("scale", 1.0))
+        return Mesh(_mesh_vertices(str(params["file"]), scale, ctx.where(f"{path}.file", name),
+                                   ctx))
     except GeometryError as e:
         raise ModelError(e.reason, ctx.where(f"{path}.{e.field}", name)) from None
 
 
-def _mesh_vertices(file: str, where: str, ctx: _Ctx) -> NDArray[np.float64]:
-    """The vertices of a mesh file (any format trimesh reads), size-checked before reading."""
+def _mesh_vertices(file: str, scale: float, where: str, ctx: _Ctx) -> NDArray[np.float64]:
+    """The vertices of a mesh file (any format trimesh reads), size-checked before reading, in
+    metres (`scale`: metres per unit of the file), every one finite and within MAX_EXTENT."""
     path = ctx.base_dir / file
     if not path.exists():
         raise LoadError(f"mesh file not found: {path}", where)
@@ -353,8 +356,9 @@ def _mesh_vertices(file: str, where: str, ctx: _Ctx) -> NDArray[np.float64]:
     trimesh = optional_import("trimesh", "mesh", f"{where}: a mesh shape")
 
     try:
+        # process=False: every vertex as the file gives it (processing drops NaN ones silently)
         mesh = trimesh.load(io.BytesIO(data), file_type=path.suffix.lstrip(".").lower(),
-                            force="mesh")
+                            force="mesh", process=False)
     except Exception as e:  # trimesh raises many kinds for a bad file
         raise LoadError(f"cannot read mesh file {path}: {e}", where) from None
     if not isinstance(mesh, trimesh.Trimesh):
@@ -362,7 +366,24 @@ def _mesh_vertices(file: str, where: str, ctx: _Ctx) -> NDArray[np.float64]:
     vertices = np.asarray(mesh.vertices, dtype=np.float64)
     if vertices.ndim != 2 or vertices.shape[0] == 0:
         raise ModelError(f"mesh file {path} has no vertices", where)
-    return vertices
+    return _checked_vertices(vertices, scale, path, where)
+
+
+def _checked_vertices(vertices: NDArray[np.float64], scale: float, path: Path,
+                      where: str) -> NDArray[np.float64]:
+    """`vertices` scaled to metres; a vertex that is not finite or lies beyond MAX_EXTENT is
+    refused, naming it (its number in the file, from 1)."""
+    finite = np.isfinite(vertices).all(axis=1)
+    with np.errstate(over="ignore", invalid="ignore"):
+        scaled = vertices * scale
+        far = ~(np.abs(scaled) <= MAX_EXTENT).all(axis=1)
+    if not finite.all() or far.any():
+        k = int(np.argmin(finite)) if not finite.all() else int(np.argmax(far))
+        what = ("is not a finite number" if not np.isfinite(vertices[k]).all() else
+                f"lies more than {MAX_EXTENT:.0e} m from the mesh's origin")
+        shown = ", ".join(f"{c:g}" for c in vertices[k])
+        raise ModelError(f"mesh file {path}: vertex {k + 1} ({shown}) {what}", where)
+    return scaled
 
 
 # -- references -----------------------------------------------------------------------------------

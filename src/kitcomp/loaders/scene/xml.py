@@ -16,7 +16,10 @@ in the kitcomp schema (ChangingStation → EndEffectorChangingStation). The root
 world frame: a pose relative to it is a pose in the world.
 
 Where an object's shape comes from, first found first: its own InternalShape, ExternalShape or
-Shape element (BoxyShapeType, CylindricalShapeType, ExternalShapeType); its own Length, Width and
+Shape element (BoxyShapeType, CylindricalShapeType, ExternalShapeType; with both an external
+shape and another, the mesh when its file is there, else the other with one warning naming the
+missing file, whatever their order; a mesh's coordinates are in the file's LengthUnit, scaled to
+metres); its own Length, Width and
 Height (a BoxyObject such as a WorkTable); the Shape of the stock-keeping unit its SkuName names;
 for a composite object, the shape of its part that gives it its frame (a Kit's tray, a large box's
 LargeContainer, a parts tray with parts' PartsTray, a changing station's Base).
@@ -29,7 +32,7 @@ from collections.abc import Set
 from pathlib import Path
 from typing import Any
 
-from kitcomp.errors import LoadError, ModelError
+from kitcomp.errors import LoadError, ModelError, warn
 from kitcomp.loaders.scene.conventions import DECLARING, tool_volume, vacuum_cup
 from kitcomp.loaders.scene.json import MAX_MESH_BYTES, MAX_SCENE_BYTES, Locator, scene_from_doc
 from kitcomp.loaders.sniff import read_bytes
@@ -154,6 +157,8 @@ class _SceneReader:
         self.scale = self._length_unit()
         self.lines: list[dict[str, int]] = []
         self.names: list[str] = []
+        #: The shape owners whose missing mesh file was warned of.
+        self.warned: set[str] = set()
 
     # -- element access
 
@@ -304,18 +309,18 @@ class _SceneReader:
 
     def _shape(self, element: Any, name: str, cls: str, lines: dict[str, int],
                seen: set[str]) -> dict[str, Any] | None:
-        for child in children(element):
-            if local_name(child) in SHAPE_ELEMENTS and not is_nil(child):
-                return self._shape_of(child, name, lines)
+        own = self._chosen(element, name, lines)
+        if own is not None:
+            return own
         if all(self._child(element, d) is not None for d in ("Length", "Width", "Height")):
             return self._box(element, name, lines)
         if all(self._child(element, d) is not None for d in ("CupDiameter", "Length")):
             return vacuum_cup(self, element, name)
         sku = self._referenced(element, "Sku")
         if sku is not None:
-            for child in children(sku):
-                if local_name(child) in SHAPE_ELEMENTS and not is_nil(child):
-                    return self._shape_of(child, name, lines)
+            found = self._chosen(sku, name, lines)
+            if found is not None:
+                return found
         for attribute in COMPONENTS.get(cls, ()):
             part = self._referenced(element, attribute)
             part_name = text_of(self._child(part, "Name")) if part is not None else ""
@@ -324,6 +329,44 @@ class _SceneReader:
                 if shape is not None:
                     return shape
         return None
+
+    def _chosen(self, owner: Any, name: str, lines: dict[str, int]) -> dict[str, Any] | None:
+        """The shape `owner` (an object or its SKU) gives, whatever the order of its shape
+        elements: its external shape (a mesh) when the mesh file is there, else its first other
+        shape, with one warning naming the missing file; None when it gives none."""
+        shapes = [c for c in children(owner) if local_name(c) in SHAPE_ELEMENTS and not is_nil(c)]
+        meshes = [c for c in shapes if self._kind(c) == "ExternalShapeType"]
+        others = [c for c in shapes if self._kind(c) != "ExternalShapeType"]
+        for mesh in meshes:
+            file = self._model_file(mesh)
+            if not others or (file and (self.path.parent / file).is_file()):
+                return self._shape_of(mesh, name, lines)
+        if meshes and others:
+            self._missing(owner, self._model_file(meshes[0]))
+        return self._shape_of(others[0], name, lines) if others else None
+
+    def _model_file(self, shape: Any) -> str:
+        found = self._child(shape, "ModelFileName")
+        return text_of(found) if found is not None and not is_nil(found) else ""
+
+    def _missing(self, owner: Any, file: str) -> None:
+        """One warning per owner whose mesh file is not there."""
+        key = text_of(self._child(owner, "Name")) if self._child(owner, "Name") is not None \
+            else str(owner.sourceline)
+        if key in self.warned:
+            return
+        self.warned.add(key)
+        warn(f"{key}: mesh file {self.path.parent / file} not found; its InternalShape is used",
+             self._where(owner))
+
+    def _kind(self, shape: Any) -> str:
+        """A shape element's type: its xsi:type, else told by the children it has."""
+        kind = str(shape.get(XSI_TYPE, "")).rpartition(":")[2]
+        if kind:
+            return kind
+        return "BoxyShapeType" if self._child(shape, "Length") is not None else \
+            "CylindricalShapeType" if self._child(shape, "Diameter") is not None else \
+            "ExternalShapeType" if self._child(shape, "ModelFileName") is not None else ""
 
     def _referenced(self, element: Any, attribute: str) -> Any:
         """The element nested as `attribute`, or named by `attribute`Name."""
@@ -344,11 +387,7 @@ class _SceneReader:
         return {"box": box}
 
     def _shape_of(self, shape: Any, owner: str, lines: dict[str, int]) -> dict[str, Any]:
-        kind = str(shape.get(XSI_TYPE, "")).rpartition(":")[2]
-        if not kind:
-            kind = "BoxyShapeType" if self._child(shape, "Length") is not None else \
-                "CylindricalShapeType" if self._child(shape, "Diameter") is not None else \
-                "ExternalShapeType" if self._child(shape, "ModelFileName") is not None else ""
+        kind = self._kind(shape)
         s = self.scale
         lines.setdefault("shape", shape.sourceline)
         if kind == "BoxyShapeType":
@@ -360,12 +399,9 @@ class _SceneReader:
                     lines[f"shape.cylinder.{key}"] = found.sourceline
             return {"cylinder": {"radius": self._number(shape, "Diameter", owner) * s / 2.0,
                                  "height": self._number(shape, "Height", owner) * s}}
-        if kind == "ExternalShapeType":
-            if s != 1.0:
-                raise ModelError("an ExternalShape (mesh file) needs the workstation's "
-                                 "LengthUnit to be meter", self._where(shape, owner))
-            model_file = self._child(shape, "ModelFileName")
-            return {"mesh": {"file": text_of(model_file) if model_file is not None else ""}}
+        if kind == "ExternalShapeType":  # the mesh's coordinates are in the file's LengthUnit
+            mesh: dict[str, Any] = {"file": self._model_file(shape)}
+            return {"mesh": mesh if s == 1.0 else {**mesh, "scale": s}}
         raise ModelError(f"<{local_name(shape)}> is neither a BoxyShapeType, a "
                          "CylindricalShapeType nor an ExternalShapeType",
                          self._where(shape, owner))
