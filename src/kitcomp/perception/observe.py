@@ -7,6 +7,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import replace
 from typing import TYPE_CHECKING
 
+from kitcomp.errors import ModelError
 from kitcomp.model.problem import Compiled, Problem
 from kitcomp.model.soap import Atom
 
@@ -71,6 +72,7 @@ def init_from_scene(compiled: Compiled, ev: Evaluator, keep_unseen: bool = False
     an object the scene does not show are dropped (where it is is not known), or kept as the
     init file says with `keep_unseen`."""
     problem = compiled.problem
+    _same_classes(problem, ev)
     unseen = unseen_objects(problem, ev)
     atoms, counts = observe(problem, problem.init, ev)
     if not keep_unseen:
@@ -80,3 +82,16 @@ def init_from_scene(compiled: Compiled, ev: Evaluator, keep_unseen: bool = False
         counts = {**counts, "kept": counts["kept"] - len(gone),
                   "dropped": counts["dropped"] + len(gone)}
     return Compiled(compiled.domain, replace(problem, init=tuple(sorted(atoms)))), counts, unseen
+
+
+def _same_classes(problem: Problem, ev: Evaluator) -> None:
+    """Every object the scene shows is of the class the problem types it as, or below it: a
+    scene that says part_a_1 is a KitTray describes another cell (ModelError, naming both)."""
+    tree = ev.knowledge.tree
+    for o in problem.objects:
+        if ev.scene.has(o.name):
+            cls = ev.scene.get(o.name).cls
+            if not tree.is_a(cls, o.type):
+                raise ModelError(f"object {o.name} is of class {cls} in the scene, but a "
+                                 f"{o.type} in the init file: the scene describes another cell",
+                                 ev.scene.source or None)
