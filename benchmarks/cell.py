@@ -20,7 +20,7 @@ from pathlib import Path
 from benchmarks.proc import Run, run
 
 RESULTS = Path(__file__).resolve().parent / "results"
-CRCL_SCHEMA = Path(__file__).resolve().parents[1] / "tests" / "data" / "crcl" / \
+CRCL_SCHEMA = Path(__file__).resolve().parents[1] / "schemas" / "crcl" / \
     "CRCLProgramInstance.xsd"
 #: (part types, parts per kit, kits): a small order and a 1,000-part, 20-kit one.
 ORDERS = ((3, 6, 3), (10, 50, 20))
