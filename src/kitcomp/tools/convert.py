@@ -4,8 +4,9 @@
   schemas. Values OWL leaves unknown but the schema requires are written xsi:nil; a property the
   schema has no element for is an error, so nothing is dropped silently. The output is validated
   before it is returned.
-* XML → OWL: a kitcomp XML init, goal or workstation file as OWL/XML (the syntax of
-  examples/a2b2c1), with the triples the XML loader reads from it.
+* XML → OWL: a kitcomp XML init, goal or workstation file, or a workstation file of NIST's (as
+  kittingInstancesInitGearBox.xml), as OWL/XML (the syntax of examples/a2b2c1), with the triples
+  the XML loader reads from it.
 * any cell file → scene.json: the workstation it describes (a kitting workstation XML file,
   kitcomp's or NIST-style, or an init file with geometry in OWL or kitcomp XML) as a scene
   snapshot.
@@ -314,17 +315,28 @@ def _validated(root: Any, source: str) -> None:
 # -- XML → OWL ------------------------------------------------------------------------------------
 
 def xml_to_owl(path: Path) -> str:
-    """A kitcomp XML instance file as OWL/XML text holding the same triples."""
+    """A kitcomp XML instance file, or a workstation file of NIST's (read through its own
+    schema, as an init or goal file is), as OWL/XML text holding the same triples."""
+    from kitcomp.loaders.scene import foreign_workstation
+
+    if foreign_workstation(path):
+        from kitcomp.loaders.nist.xml import read_soap_xml
+        from kitcomp.loaders.sniff import read_text
+
+        return _owl_xml(read_soap_xml(read_text(path), path, "c."), imports=())
     return _owl_xml(read_graph(path, "c."))
 
 
-def _owl_xml(graph: Graph) -> str:
+def _owl_xml(graph: Graph, imports: Sequence[str] = ("https://kitcomp.org/ontologies/soap",)
+             ) -> str:
     from lxml import etree
 
     owl = "http://www.w3.org/2002/07/owl#"
     subjects = [s for s in graph.iter_subjects() if not is_blank(s)]
     ontologies = [s for s in subjects if owl + "Ontology" in graph.types(s)]
-    individuals = [s for s in subjects if s not in ontologies]
+    schema = {owl + "Ontology", owl + "Class", owl + "ObjectProperty", owl + "DatatypeProperty"}
+    individuals = [s for s in subjects
+                   if s not in ontologies and not schema.intersection(graph.types(s))]
     space = individuals[0][: len(individuals[0]) - len(local_name(individuals[0]))] \
         if individuals else "https://kitcomp.org/cell#"
     onto_iri = ontologies[0] if ontologies else space.rstrip("#/") + "/workstation"
@@ -333,7 +345,8 @@ def _owl_xml(graph: Graph) -> str:
     root.set("ontologyIRI", onto_iri)
     for name, iri in prefixes.items():
         etree.SubElement(root, f"{{{owl}}}Prefix", name=name, IRI=iri)
-    etree.SubElement(root, f"{{{owl}}}Import").text = "https://kitcomp.org/ontologies/soap"
+    for imported in imports:
+        etree.SubElement(root, f"{{{owl}}}Import").text = imported
     writer = _OwlXmlWriter(root, prefixes)
     for onto in ontologies:
         for label in graph.objects(onto, v.LABEL):
