@@ -21,6 +21,8 @@ GOAL = ROOT / "tests" / "data" / "gearbox" / "kittingInstancesGoalGearBox.xml"
 SOAP = NIST / "soapInstances.owl"
 CRCL_SCHEMA = ROOT / "schemas" / "crcl" / "CRCLProgramInstance.xsd"
 def _cell(tmp: Path, form: str) -> tuple[Path, Path]:
+    if form == "init1":
+        return NIST / "kittingInstancesInit1.owl", NIST / "kittingInstancesGoal1.owl"
     for f in (NIST / "kittingInstancesInitGearBox.xml", NIST / "kittingWorkstation.xsd", GOAL):
         shutil.copy(f, tmp / f.name)
     init, goal = tmp / "kittingInstancesInitGearBox.xml", tmp / GOAL.name
@@ -49,19 +51,22 @@ def test_the_goal_file_is_a_workstation_whose_kit_holds_its_designs_parts(tmp_pa
 
 @needs_java
 @pytest.mark.slow
-@pytest.mark.parametrize("form", ["xml", "owl"])
-def test_gearbox_plans_compiles_to_crcl_and_reaches_the_goal_on_the_twin(tmp_path: Path,
-                                                                         form: str) -> None:
+@pytest.mark.parametrize(("form", "slots"), [("xml", 11), ("owl", 11), ("init1", 4)])
+def test_nists_cells_plan_compile_to_crcl_and_reach_the_goal_on_the_twin(tmp_path: Path,
+                                                                         form: str,
+                                                                         slots: int) -> None:
+    """GearBox in XML and in OWL, and NIST's Init1/Goal1."""
     init, goal = _cell(tmp_path, form)
     cell = [str(SOAP), "--init", str(init), "--goal", str(goal)]
     runner = CliRunner()
     out = tmp_path / "p"
     planned = runner.invoke(main, ["plan", *cell, "-o", str(out)])
     assert planned.exit_code == 0, planned.stderr
-    assert "not found; its InternalShape is used" in planned.stderr
+    if form != "init1":
+        assert "not found; its InternalShape is used" in planned.stderr
     steps = (out / "plan.txt").read_text().splitlines()
     placed = [s for s in steps if "(place-part " in s]
-    assert len(placed) == 11  # one part per slot of the kit design
+    assert len(placed) == slots  # one part per slot of the kit design
     program = out / "program.xml"
     compiled = runner.invoke(main, ["commands", str(out / "plan.txt"), "--cell", *cell,
                                     "-o", str(program), "--schema", str(CRCL_SCHEMA)])
