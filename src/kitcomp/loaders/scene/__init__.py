@@ -14,12 +14,12 @@ from typing import Any
 
 from kitcomp.errors import LoadError
 from kitcomp.loaders.scene.json import (
-    MAX_MESH_BYTES,
     MAX_SCENE_BYTES,
     parse_scene,
     read_scene,
     scene_from_doc,
 )
+from kitcomp.loaders.scene.mesh import MAX_MESH_BYTES
 from kitcomp.loaders.sniff import read_text, utf8_text
 from kitcomp.model.scene import Scene
 

@@ -15,7 +15,6 @@ from __future__ import annotations
 import difflib
 import functools
 import importlib
-import io
 import json
 import math
 from collections.abc import Callable, Iterator, Set
@@ -29,7 +28,8 @@ from numpy.typing import NDArray
 from kitcomp.errors import LoadError, ModelError
 from kitcomp.geometry.pose import GeometryError, Pose, matrix_to_tuple
 from kitcomp.geometry.shapes import Box, Cylinder, Mesh, Shape
-from kitcomp.loaders.sniff import read_bytes, read_text, utf8_text
+from kitcomp.loaders.scene.mesh import MAX_EXTENT, MAX_MESH_BYTES, MeshLimits, mesh_vertices
+from kitcomp.loaders.sniff import read_text, utf8_text
 from kitcomp.model.scene import (
     DEFAULT_TOLERANCE,
     TOLERANCE_SHARE,
@@ -42,11 +42,6 @@ from kitcomp.resources import data_dir
 
 #: Scene files larger than this are refused before being read (bytes).
 MAX_SCENE_BYTES = 64 * 1024 * 1024
-#: Mesh files larger than this are refused before being read (bytes).
-MAX_MESH_BYTES = 256 * 1024 * 1024
-#: Farthest an object may lie from the world origin, and largest size (metres): a kitting cell
-#: is not a thousand kilometres across, and beyond this the geometry loses its precision.
-MAX_EXTENT = 1e6
 SCHEMA_FILE = "scene.schema.json"
 
 
@@ -330,60 +325,11 @@ def _read_shape(shape: dict[str, Any], i: int, name: str, ctx: _Ctx) -> Shape:
         if kind == "cylinder":
             return Cylinder(_float(params["radius"]), _float(params["height"]), base)
         scale = _float(params.get("scale", 1.0))
-        return Mesh(_mesh_vertices(str(params["file"]), scale, ctx.where(f"{path}.file", name),
-                                   ctx))
+        where = ctx.where(f"{path}.file", name)
+        return Mesh(mesh_vertices(ctx.base_dir / str(params["file"]), scale, where,
+                                  MeshLimits(ctx.base_dir, ctx.max_mesh_bytes, ctx.mesh_outside)))
     except GeometryError as e:
         raise ModelError(e.reason, ctx.where(f"{path}.{e.field}", name)) from None
-
-
-def _mesh_vertices(file: str, scale: float, where: str, ctx: _Ctx) -> NDArray[np.float64]:
-    """The vertices of a mesh file (any format trimesh reads), size-checked before reading, in
-    metres (`scale`: metres per unit of the file), every one finite and within MAX_EXTENT."""
-    path = ctx.base_dir / file
-    if not path.exists():
-        raise LoadError(f"mesh file not found: {path}", where)
-    root = ctx.base_dir.resolve()
-    if not ctx.mesh_outside and not path.resolve().is_relative_to(root):
-        raise LoadError(f"mesh file {file} lies outside the scene's folder {root} (mesh paths "
-                        "are relative to the scene file; --allow-mesh-outside reads it anyway)",
-                        where)
-    try:
-        data = read_bytes(path, ctx.max_mesh_bytes)
-    except LoadError as e:
-        raise LoadError(f"mesh file {path}: {e.what}", where) from None
-    from kitcomp.resources import optional_import
-
-    trimesh = optional_import("trimesh", "mesh", f"{where}: a mesh shape")
-
-    try:
-        # process=False: every vertex as the file gives it (processing drops NaN ones silently)
-        mesh = trimesh.load(io.BytesIO(data), file_type=path.suffix.lstrip(".").lower(),
-                            force="mesh", process=False)
-    except Exception as e:  # trimesh raises many kinds for a bad file
-        raise LoadError(f"cannot read mesh file {path}: {e}", where) from None
-    if not isinstance(mesh, trimesh.Trimesh):
-        raise LoadError(f"mesh file {path} does not hold a triangle mesh", where)
-    vertices = np.asarray(mesh.vertices, dtype=np.float64)
-    if vertices.ndim != 2 or vertices.shape[0] == 0:
-        raise ModelError(f"mesh file {path} has no vertices", where)
-    return _checked_vertices(vertices, scale, path, where)
-
-
-def _checked_vertices(vertices: NDArray[np.float64], scale: float, path: Path,
-                      where: str) -> NDArray[np.float64]:
-    """`vertices` scaled to metres; a vertex that is not finite or lies beyond MAX_EXTENT is
-    refused, naming it (its number in the file, from 1)."""
-    finite = np.isfinite(vertices).all(axis=1)
-    with np.errstate(over="ignore", invalid="ignore"):
-        scaled = vertices * scale
-        far = ~(np.abs(scaled) <= MAX_EXTENT).all(axis=1)
-    if not finite.all() or far.any():
-        k = int(np.argmin(finite)) if not finite.all() else int(np.argmax(far))
-        what = ("is not a finite number" if not np.isfinite(vertices[k]).all() else
-                f"lies more than {MAX_EXTENT:.0e} m from the mesh's origin")
-        shown = ", ".join(f"{c:g}" for c in vertices[k])
-        raise ModelError(f"mesh file {path}: vertex {k + 1} ({shown}) {what}", where)
-    return scaled
 
 
 # -- references -----------------------------------------------------------------------------------

@@ -19,7 +19,8 @@ from typing import Any
 
 from kitcomp.errors import LoadError
 from kitcomp.loaders.graph import Graph, Lit, is_blank, local_name
-from kitcomp.loaders.scene.json import MAX_MESH_BYTES, scene_from_doc
+from kitcomp.loaders.scene.json import scene_from_doc
+from kitcomp.loaders.scene.mesh import MAX_MESH_BYTES
 from kitcomp.loaders.vocab import NAMED_INDIVIDUAL
 from kitcomp.loaders.xml import XSI_TYPE
 from kitcomp.model.scene import Scene

@@ -34,7 +34,8 @@ from typing import Any
 
 from kitcomp.errors import LoadError, ModelError, warn
 from kitcomp.loaders.scene.conventions import DECLARING, tool_volume, vacuum_cup
-from kitcomp.loaders.scene.json import MAX_MESH_BYTES, MAX_SCENE_BYTES, Locator, scene_from_doc
+from kitcomp.loaders.scene.json import MAX_SCENE_BYTES, Locator, scene_from_doc
+from kitcomp.loaders.scene.mesh import MAX_MESH_BYTES
 from kitcomp.loaders.sniff import read_bytes
 from kitcomp.loaders.units import LENGTH_UNITS
 from kitcomp.loaders.xml import (
