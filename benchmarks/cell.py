@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 import os
 import platform
+import resource
 import sys
 import tempfile
 from pathlib import Path
@@ -32,8 +33,20 @@ def _kitcomp() -> str:
     return str(Path(sys.executable).with_name("kitcomp"))
 
 
+#: CPU seconds (user + system) of each command measured, its JVM included: on a shared machine
+#: the wall time says how loaded it was, this what the command cost.
+CPU: dict[str, float] = {}
+
+
+def _cpu() -> float:
+    used = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return used.ru_utime + used.ru_stime
+
+
 def _checked(cmd: list[str], ok: tuple[int, ...] = (0,)) -> Run:
+    before = _cpu()
     done = run(cmd)
+    CPU[cmd[1]] = _cpu() - before
     if done.code not in ok:
         raise SystemExit(f"{' '.join(cmd)}: exit {done.code}")
     return done
@@ -56,13 +69,14 @@ def _order(tmp: Path, types: int, per_kit: int, kits: int) -> dict[str, object]:
     return {"parts": per_kit * kits, "kits": kits, "steps": steps,
             **{name: r.seconds for name, r in times.items()},
             "total": sum(r.seconds for r in times.values()),
+            "cpu": sum(CPU[name] for name in times), "monitor_cpu": CPU["monitor"],
             "peak": max(r.peak_mb for r in times.values()), "status": report["status"]}
 
 
 def main() -> None:
     rows = ["| parts | kits | plan steps | generate (s) | plan (s) | commands (s) | monitor "
-            "--twin (s) | end to end (s) | peak memory (MB) | monitor |",
-            "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
+            "--twin (s) | end to end (s) | CPU, all four (s) | peak memory (MB) | monitor |",
+            "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
     found = []
     for types, per_kit, kits in ORDERS:
         with tempfile.TemporaryDirectory() as tmp:
@@ -70,7 +84,8 @@ def main() -> None:
         found.append(row)
         rows.append(f"| {row['parts']:,} | {row['kits']} | {row['steps']:,} | "
                     f"{row['generate']:.2f} | {row['plan']:.2f} | {row['commands']:.2f} | "
-                    f"{row['monitor']:.2f} | {row['total']:.2f} | {row['peak']:.0f} | "
+                    f"{row['monitor']:.2f} | {row['total']:.2f} | {row['cpu']:.1f} | "
+                    f"{row['peak']:.0f} | "
                     f"{row['status']} |")
         print(rows[-1], flush=True)
     load = os.getloadavg()[0]
@@ -91,7 +106,8 @@ def main() -> None:
         *rows,
         "",
         f"* {large['parts']:,} parts in {large['kits']} kits: {large['total']:.1f} s end to "
-        f"end, {verdict} the target of {TARGET:.0f} s.",
+        f"end, {verdict} the target of {TARGET:.0f} s; {large['cpu']:.1f} s of CPU, "
+        f"{large['monitor_cpu']:.1f} s of it the monitor's.",
         "",
     ])
     RESULTS.mkdir(exist_ok=True)
