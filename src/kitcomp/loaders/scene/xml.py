@@ -16,13 +16,13 @@ in the kitcomp schema (ChangingStation → EndEffectorChangingStation). The root
 world frame: a pose relative to it is a pose in the world.
 
 Where an object's shape comes from, first found first: its own InternalShape, ExternalShape or
-Shape element (BoxyShapeType, CylindricalShapeType, ExternalShapeType; with both an external
-shape and another, the mesh when its file is there, else the other with one warning naming the
-missing file, whatever their order; a mesh's coordinates are in the file's LengthUnit, scaled to
-metres); its own Length, Width and
+Shape element (BoxyShapeType, CylindricalShapeType, ExternalShapeType); its own Length, Width and
 Height (a BoxyObject such as a WorkTable); the Shape of the stock-keeping unit its SkuName names;
 for a composite object, the shape of its part that gives it its frame (a Kit's tray, a large box's
-LargeContainer, a parts tray with parts' PartsTray, a changing station's Base).
+LargeContainer, a parts tray with parts' PartsTray, a changing station's Base). With both an
+external shape and another (an object's or its SKU's), the mesh is used when its file is there,
+else the other with one warning naming the missing file, whatever their order in the file; a
+mesh's coordinates are in the file's LengthUnit, scaled to metres.
 """
 
 from __future__ import annotations
