@@ -1,5 +1,5 @@
-"""Mesh files of scene shapes: read with trimesh as the file gives its vertices (no processing,
-which drops NaN vertices silently), scaled to metres, every vertex checked."""
+"""Mesh files of scene shapes: read with trimesh as the file gives its vertices (a processed load
+drops NaN vertices silently), every vertex checked, then merged and scaled to metres."""
 
 from __future__ import annotations
 
@@ -60,13 +60,14 @@ def mesh_vertices(path: Path, scale: float, where: str, limits: MeshLimits) -> N
     vertices = np.asarray(mesh.vertices, dtype=np.float64)
     if vertices.ndim != 2 or vertices.shape[0] == 0:
         raise ModelError(f"mesh file {path} has no vertices", where)
-    return _checked_vertices(vertices, scale, path, where)
+    _check_vertices(vertices, scale, path, where)
+    mesh.merge_vertices()  # the vertices a processed load keeps: an STL repeats each per facet
+    return np.asarray(mesh.vertices, dtype=np.float64) * scale
 
 
-def _checked_vertices(vertices: NDArray[np.float64], scale: float, path: Path,
-                      where: str) -> NDArray[np.float64]:
-    """`vertices` scaled to metres; a vertex that is not finite or lies beyond MAX_EXTENT is
-    refused, naming it (its number in the file, from 1)."""
+def _check_vertices(vertices: NDArray[np.float64], scale: float, path: Path, where: str) -> None:
+    """A vertex that is not finite, or lies beyond MAX_EXTENT once scaled to metres, is refused,
+    naming it (its number in the file, from 1)."""
     finite = np.isfinite(vertices).all(axis=1)
     with np.errstate(over="ignore", invalid="ignore"):
         scaled = vertices * scale
@@ -77,4 +78,3 @@ def _checked_vertices(vertices: NDArray[np.float64], scale: float, path: Path,
                 f"lies more than {MAX_EXTENT:.0e} m from the mesh's origin")
         shown = ", ".join(f"{c:g}" for c in vertices[k])
         raise ModelError(f"mesh file {path}: vertex {k + 1} ({shown}) {what}", where)
-    return scaled
