@@ -2,5 +2,6 @@
 <!-- Lets Protégé resolve the init and goal files' imports to the shipped ontologies, offline. -->
 <catalog prefer="public" xmlns="urn:oasis:names:tc:entity:xmlns:xml:catalog">
     <uri name="https://kitcomp.org/ontologies/kitting" uri="../../ontologies/kitting.owl"/>
+    <uri name="https://kitcomp.org/ontologies/soap-core" uri="../../ontologies/soap-core.owl"/>
     <uri name="https://kitcomp.org/ontologies/soap" uri="../../ontologies/soap.owl"/>
 </catalog>

@@ -8,7 +8,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-ONTOLOGY_FILES = ("kitting.owl", "soap.owl", "fmea.owl")
+ONTOLOGY_FILES = ("kitting.owl", "soap-core.owl", "soap.owl", "fmea.owl")
 
 
 def data_dir(kind: str) -> Path:
@@ -20,7 +20,7 @@ def data_dir(kind: str) -> Path:
 
 
 def default_ontologies() -> list[Path]:
-    """The shipped Kitting, SOAP and FMEA ontologies."""
+    """The shipped Kitting ontology, SOAP core, kitting domain (soap.owl) and FMEA ontology."""
     folder = data_dir("ontologies")
     return [folder / name for name in ONTOLOGY_FILES]
 

@@ -13,17 +13,23 @@ from __future__ import annotations
 
 import functools
 import itertools
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from kitcomp.errors import LoadError
+from kitcomp.errors import LoadError, ModelError, warn
 from kitcomp.loaders import nist
 from kitcomp.loaders import vocab as v
 from kitcomp.loaders.actions import read_domain
 from kitcomp.loaders.fmea import read_failure_modes
 from kitcomp.loaders.graph import Graph, Lit, merge
-from kitcomp.loaders.imports import follow_imports
+from kitcomp.loaders.imports import (
+    CATALOG,
+    follow_imports,
+    imports_of,
+    ontology_iris,
+    resolve_import,
+)
 from kitcomp.loaders.instances import read_problem
 from kitcomp.loaders.kitting import read_kitting
 from kitcomp.loaders.primitives import (
@@ -38,8 +44,9 @@ from kitcomp.loaders.rules import read_rules
 from kitcomp.loaders.schema import Schema, read_schema
 from kitcomp.loaders.spatial import read_spatial
 from kitcomp.loaders.statements import read_instances
-from kitcomp.model import KittingClass
+from kitcomp.model import Domain, KittingClass
 from kitcomp.model.cell import CellFiles, InstanceFile
+from kitcomp.model.fmea import FailureMode
 from kitcomp.model.knowledge import Dialect, Knowledge
 from kitcomp.model.primitive import PrimitiveKind, Repertoire
 from kitcomp.model.scene import Scene
@@ -50,8 +57,11 @@ DEFAULT_DOMAIN = "kitting-domain"
 DEFAULT_PROBLEM = "kitting-problem"
 #: The rules that derive what a dialect's init and goal files do not state.
 RULES_FILES = {Dialect.KITCOMP: "kitting.rules", Dialect.NIST: "nist-kitting.rules"}
-#: kitcomp's SOAP ontology: it declares the primitive kinds NIST's SOAP lacks.
-SOAP_FILE = "soap.owl"
+#: kitcomp's SOAP core: it declares the primitive kinds NIST's SOAP lacks.
+SOAP_FILE = "soap-core.owl"
+#: The failure modes of the kitting domain: read whenever the domain they describe (what the
+#: file imports) is read, unless the ontologies given hold it already.
+FMEA_FILE = "fmea.owl"
 
 
 def find_cell_files(cell: Path) -> tuple[Path, Path]:
@@ -93,15 +103,39 @@ class Ontologies:
     schema: Schema
     knowledge: Knowledge
     paths: tuple[str, ...]
+    #: The rules file the ontologies name (soap:hasOntology_Rules), None when none does.
+    rules: Path | None = None
 
 
 def read_ontologies(ontologies: Sequence[str | Path] = ()) -> Ontologies:
-    """The ontologies (the shipped Kitting, SOAP and FMEA ones when none are given), read once:
-    the dialect is told by their namespaces."""
+    """The ontologies (the shipped Kitting, SOAP and FMEA ones when none are given), read once,
+    with the failure modes of the domain they hold (see FMEA_FILE): the dialect is told by their
+    namespaces."""
     given = [Path(p) for p in ontologies] or default_ontologies()
     number = itertools.count()  # each file's blank nodes its own, whatever the file is named
     files = follow_imports([(p, read_graph(p, f"o{next(number)}.")) for p in given],
                            lambda p: read_graph(p, f"o{next(number)}."))
+    companion = _failure_modes_for(files, lambda p: read_graph(p, f"o{next(number)}."))
+    return _knowledge_of(files + companion, companion[0][0] if companion else None)
+
+
+def _failure_modes_for(files: list[tuple[Path, Graph]],
+                       read: Callable[[Path], Graph]) -> list[tuple[Path, Graph]]:
+    """The shipped fmea.owl when the files read hold every ontology it imports (the domain its
+    failure modes describe) and not fmea.owl's own ontology; else nothing."""
+    path = data_dir("ontologies") / FMEA_FILE
+    declared = set().union(*(ontology_iris(g) for _, g in files))
+    if any(p.resolve() == path.resolve() for p, _ in files) or not path.is_file():
+        return []
+    graph = read(path)
+    if ontology_iris(graph) & declared or not set(imports_of(graph)) <= declared:
+        return []
+    return [(path, graph)]
+
+
+def _knowledge_of(files: list[tuple[Path, Graph]], companion: Path | None) -> Ontologies:
+    """The knowledge of the ontology files read (imports followed); failure modes of the
+    `companion` file (read though not given) that do not fit the actions are said and left."""
     paths = tuple(str(p) for p, _ in files)
     graphs = [g for _, g in files]
     graph = merge(graphs, ", ".join(paths))
@@ -118,8 +152,58 @@ def read_ontologies(ontologies: Sequence[str | Path] = ()) -> Ontologies:
     repertoire = Repertoire(read_kinds(graph), read_containers(graph), graph.source)
     domain = read_domain(schema, _label(graphs, DEFAULT_DOMAIN, v.ACTION), repertoire)
     knowledge = Knowledge(domain, read_spatial(schema), _classes(schema),
-                          read_failure_modes(schema, domain), repertoire=repertoire)
-    return Ontologies(schema, knowledge, paths)
+                          _failure_modes(schema, domain, companion), repertoire=repertoire)
+    return Ontologies(schema, knowledge, paths, _named_rules(files))
+
+
+def _failure_modes(schema: Schema, domain: Domain,
+                   companion: Path | None) -> tuple[FailureMode, ...]:
+    try:
+        return read_failure_modes(schema, domain)
+    except ModelError as e:
+        if companion is None:
+            raise
+        warn(f"its failure modes do not fit these ontologies' actions ({e}); read without "
+             "them: the monitor names no failure mode", str(companion))
+        return ()
+
+
+def _named_rules(files: list[tuple[Path, Graph]]) -> Path | None:
+    """The rules file the first ontology that names one names: beside its file, else (a copy
+    of a shipped ontology) the shipped rules file of that name."""
+    for path, graph in files:
+        for onto in graph.instances(v.OWL_ONTOLOGY):
+            for named in graph.objects(onto, v.HAS_RULES):
+                if not isinstance(named, Lit) or not str(named.value).strip():
+                    continue
+                for found in (path.parent / str(named.value).strip(),
+                              data_dir("ontologies") / str(named.value).strip()):
+                    if found.is_file():
+                        return found
+                raise LoadError(f"names the rules file {str(named.value).strip()!r} "
+                                "(hasOntology_Rules), which is neither beside it nor shipped",
+                                str(path))
+    return None
+
+
+def cell_ontologies(init_graph: Graph, init_path: Path) -> list[Path]:
+    """The ontologies a cell's init file imports (its domain), when one of them is not one
+    kitcomp ships; [] (the shipped ones) otherwise. Each import resolves as owl:imports do
+    (kitcomp.loaders.imports); one that resolves to nothing is said in a warning."""
+    from kitcomp.loaders.imports import shipped_ontologies
+
+    iris = imports_of(init_graph)
+    if set(iris) <= set(shipped_ontologies()):
+        return []
+    found = []
+    for iri in iris:
+        target, _ = resolve_import(iri, init_path)
+        if target is None:
+            warn(f"imports <{iri}>, which no {CATALOG} beside it names and no file on this "
+                 "machine is; read without it", str(init_path))
+        elif target not in found:
+            found.append(target)
+    return found
 
 
 @functools.cache
@@ -142,10 +226,17 @@ def read_cell_files(
 ) -> CellFiles:
     """Everything a cell's files say, read once (see the module's doc). What the files state is
     checked before their geometry is read: a misspelt reference is named as such."""
+    from kitcomp.loaders.scene import foreign_workstation
+
     init_path, goal_path = instance_paths(cell, init, goal)
+    init_graph = None
+    if not ontologies and not foreign_workstation(init_path):
+        init_graph = read_graph(init_path, "i.")
+        ontologies = cell_ontologies(init_graph, init_path)
     onto = read_ontologies(ontologies)
     knowledge = onto.knowledge
-    init_graph = _instance_graph(init_path, knowledge.dialect, "i.")
+    if init_graph is None:
+        init_graph = _instance_graph(init_path, knowledge.dialect, "i.")
     goal_graph = _instance_graph(goal_path, knowledge.dialect, "g.")
     stated = None
     if knowledge.dialect is Dialect.KITCOMP:
@@ -153,7 +244,7 @@ def read_cell_files(
                               _label([init_graph], DEFAULT_PROBLEM, None))
     init_file = _instance_file(init_graph, init_path, knowledge, mesh_outside)
     goal_file = _instance_file(goal_graph, goal_path, knowledge, mesh_outside)
-    rules_path = data_dir("ontologies") / RULES_FILES[knowledge.dialect]
+    rules_path = onto.rules or data_dir("ontologies") / RULES_FILES[knowledge.dialect]
     return CellFiles(knowledge, stated, init_file, goal_file, read_rules(rules_path),
                      str(rules_path), read_kitting(init_file.facts, goal_file.facts),
                      onto.paths)

@@ -6,7 +6,8 @@ file). Otherwise it resolves, first found first, through
 1. a `catalog-v001.xml` beside the importing file (Protégé's catalog: `<uri name=IRI uri=PATH>`);
 2. a `file:` IRI naming a file that exists;
 3. a `file:` IRI naming a file that does not exist (another machine's disk, as in NIST's files):
-   the file of the same name beside the importing file, with a warning.
+   the file of the same name beside the importing file, with a warning;
+4. the IRI of an ontology kitcomp ships (the shipped ontologies' catalog): the shipped file.
 
 An import that resolves to nothing is said in a warning; the ontologies are read without it.
 """
@@ -49,7 +50,7 @@ def follow_imports(
         for iri in imports_of(graph):
             if iri in known:
                 continue
-            target, redirected = _resolve(iri, importer)
+            target, redirected = resolve_import(iri, importer)
             if target is None:
                 warn(f"imports <{iri}>, which no file given declares, no {CATALOG} beside it "
                      "names and no file on this machine is; read without it", str(importer))
@@ -68,18 +69,26 @@ def follow_imports(
     return found
 
 
-def _resolve(iri: str, importer: Path) -> tuple[Path | None, bool]:
+def resolve_import(iri: str, importer: Path) -> tuple[Path | None, bool]:
     """The file `iri` names for `importer`, and whether it stands in for a missing one."""
     listed = _catalog(importer.parent).get(iri)
     if listed is not None and listed.is_file():
         return listed, False
     if not iri.startswith("file:"):
-        return None, False
+        shipped = shipped_ontologies().get(iri)
+        return (shipped, False) if shipped is not None and shipped.is_file() else (None, False)
     named = Path(unquote(urlparse(iri).path))
     if named.is_file():
         return named, False
     beside = importer.parent / named.name
     return (beside, True) if beside.is_file() else (None, False)
+
+
+def shipped_ontologies() -> dict[str, Path]:
+    """Ontology IRI -> file of each ontology kitcomp ships (its catalog's entries)."""
+    from kitcomp.resources import data_dir
+
+    return _catalog(data_dir("ontologies"))
 
 
 def _catalog(folder: Path) -> dict[str, Path]:

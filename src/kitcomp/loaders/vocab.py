@@ -60,6 +60,8 @@ LABEL = RDFS + "label"
 OWL_CLASS = OWL + "Class"
 OWL_ONTOLOGY = OWL + "Ontology"
 IMPORTS = OWL + "imports"
+#: On a domain's owl:Ontology: the rules file for its cells (soap-core.owl).
+HAS_RULES = SOAP + "hasOntology_Rules"
 ON_PROPERTY = OWL + "onProperty"
 ALL_VALUES_FROM = OWL + "allValuesFrom"
 NAMED_INDIVIDUAL = OWL + "NamedIndividual"
