@@ -37,11 +37,22 @@ def _reference(target: Path, folder: Path) -> str:
         return target.as_uri()
 
 
-def catalog_text(folder: Path) -> str:
-    """The catalog-v001.xml for a cell written to `folder`."""
+def own_entries(text: str) -> list[tuple[str, str]]:
+    """(ontology IRI, file name) for each entry of a cell's catalog naming a file of the cell's
+    own folder (its domain ontology, say), sorted by IRI."""
+    root = ET.fromstring(text)
+    return sorted((e.attrib["name"], e.attrib["uri"]) for e in root.iter(f"{_NS}uri")
+                  if "/" not in e.attrib.get("uri", "/") and "name" in e.attrib)
+
+
+def catalog_text(folder: Path, own: list[tuple[str, str]] | None = None) -> str:
+    """The catalog-v001.xml for a cell written to `folder`: the shipped ontologies, and `own`
+    entries (files in the folder itself, as they are)."""
     lines = ['<?xml version="1.0" encoding="UTF-8" standalone="no"?>',
              "<!-- Lets Protégé resolve this cell's imports to kitcomp's ontologies, offline. -->",
              '<catalog prefer="public" xmlns="urn:oasis:names:tc:entity:xmlns:xml:catalog">']
+    for iri, name in own or []:
+        lines.append(f"    <uri name={quoteattr(iri)} uri={quoteattr(name)}/>")
     for iri, path in shipped_entries():
         lines.append(f"    <uri name={quoteattr(iri)} uri={quoteattr(_reference(path, folder))}/>")
     lines.append("</catalog>")

@@ -1,8 +1,9 @@
 """The shipped example cells, copied out of the installed package so they can be tried anywhere.
 
-An example folder holds the cell's init and goal files, scene snapshots, recorded runs and a
-Protégé catalog; the catalog is rewritten for the folder it is copied to, so that it points at
-the ontologies of this installation.
+An example folder holds the cell's init and goal files, scene snapshots, recorded runs, its own
+domain ontology when it has one, and a Protégé catalog; the catalog is rewritten for the folder
+it is copied to, so that it points at the ontologies of this installation (and at the cell's own
+files as they are).
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ from pathlib import Path
 from kitcomp.errors import KitcompError, LoadError
 from kitcomp.fileio import write_tree
 from kitcomp.resources import data_dir, examples
-from kitcomp.tools.catalog import CATALOG, catalog_text
+from kitcomp.tools.catalog import CATALOG, catalog_text, own_entries
 
 
 def example_files(name: str) -> dict[str, str]:
@@ -29,5 +30,5 @@ def write_example(name: str, out: Path) -> list[Path]:
     files = example_files(name)
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
         raise LoadError("exists and is not an empty folder; give a new one", str(out))
-    files[CATALOG] = catalog_text(out)
+    files[CATALOG] = catalog_text(out, own_entries(files[CATALOG]) if CATALOG in files else [])
     return write_tree(out, files)  # the whole folder, or nothing
