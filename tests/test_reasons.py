@@ -12,6 +12,7 @@ from benchmarks.reasons import with_part_d
 from benchmarks.variants import state_capacity
 
 import kitcomp
+from kitcomp.errors import PlanningError
 from kitcomp.model import Atom, Comparison, Compiled, FunctionTerm, Literal, PlanResult
 from kitcomp.model.reason import Bound, Unreachable
 from kitcomp.planning.files import read_first
@@ -168,9 +169,13 @@ def test_no_reason_for_any_cell_that_has_a_plan(tmp_path: Path) -> None:
     """Every shipped and generated cell has a plan (the planning tests find them): neither it
     nor its lifted (counted) formulation gets a reason."""
     for name, model in _solvable_cells(tmp_path):
+        try:
+            lifted = abstraction(model).lifted
+        except PlanningError:  # no counted formulation (machine-tending has no Part class)
+            lifted = None
         for way in (explain_unsolvable, quick_reason):
             assert way(model) is None, name
-            assert way(abstraction(model).lifted) is None, f"{name}, lifted"
+            assert lifted is None or way(lifted) is None, f"{name}, lifted"
 
 
 @pytest.mark.parametrize("counting", [False, True])

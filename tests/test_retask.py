@@ -17,7 +17,8 @@ from kitcomp.errors import KitcompWarning
 from kitcomp.loaders import load_knowledge, read_graph
 from kitcomp.loaders import vocab as v
 from kitcomp.tools.example import write_example
-from tests.conftest import ONTOLOGIES, ROOT, needs_java
+
+from .conftest import ONTOLOGIES, ROOT, needs_java
 
 EXAMPLES = ROOT / "examples"
 KITTING_ACTIONS = {"attach-eff", "remove-eff", "take-kit-tray", "put-kit-tray", "create-kit",
