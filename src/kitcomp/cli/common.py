@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import re
@@ -124,6 +125,7 @@ class Main(click.Group):
 
     def main(self, *args: Any, **kwargs: Any) -> Any:
         kwargs["standalone_mode"] = False
+        _exit_on_termination()
         try:
             return super().main(*args, **kwargs)
         except click.UsageError as e:
@@ -148,6 +150,22 @@ class Main(click.Group):
 
 
 _NO_ARGS = getattr(click.exceptions, "NoArgsIsHelpError", ())
+
+
+def _exit_on_termination() -> None:
+    """SIGTERM and SIGHUP end kitcomp as an exit does (status 128 + the signal), so that what
+    it started (a planner's JVM, in a session of its own) is stopped with it and no output is
+    left half written."""
+    import signal
+
+    def stop(signum: int, _frame: object) -> None:
+        raise SystemExit(128 + signum)
+
+    for name in ("SIGTERM", "SIGHUP"):
+        number = getattr(signal, name, None)
+        if number is not None and signal.getsignal(number) == signal.SIG_DFL:
+            with contextlib.suppress(ValueError):  # not the main thread: left as it is
+                signal.signal(number, stop)
 
 
 def _usage_line(error: click.UsageError) -> str:

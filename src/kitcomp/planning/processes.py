@@ -51,6 +51,9 @@ def wait(proc: subprocess.Popen[str], plan_file: Path, timeout: float | None, st
     except subprocess.TimeoutExpired:
         kill(proc)
         return Ended(None, "", "", time.perf_counter() - started, None)
+    except BaseException:  # Ctrl-C, SIGTERM (as SystemExit): the planner goes with kitcomp
+        kill(proc)
+        raise
     finally:
         if writer is not None:
             writer.join(timeout=1)
