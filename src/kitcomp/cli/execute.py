@@ -41,6 +41,8 @@ from kitcomp.cli.twins import (
 from kitcomp.errors import KitcompError, LoadError
 
 if TYPE_CHECKING:
+    from collections.abc import Iterator, Sequence
+
     from kitcomp.execution.monitor import Scenes
     from kitcomp.execution.records import StepRecord
     from kitcomp.model import PlanStep
@@ -105,7 +107,6 @@ def simulate_command(paths: tuple[Path, ...], init: Path | None, goal: Path | No
     import json
 
     from kitcomp.execution.physics.engine import load_mujoco
-    from kitcomp.execution.twin import scene_json, simulate, start_scene, twin_for
     from kitcomp.fileio import write_texts
 
     if plan_file is not None and timeout is not None:
@@ -131,18 +132,8 @@ def simulate_command(paths: tuple[Path, ...], init: Path | None, goal: Path | No
     if twin == "mujoco":
         runs, initial = simulate_physics(cell, steps, len(chosen), faults, pose_noise or 0.0)
     else:
-        kinematic = twin_for(cell, start_scene(cell), model.problem.init)
-        initial = scene_json(kinematic.scene, "initial")
-        ran: list[tuple[int, PlanStep, dict[str, Any]]] = []
-        held = kinematic.held
-        for n, s, after in simulate(kinematic, chosen, fail_step, str(failure)):
-            if n == fail_step:
-                injected = _dropped(fail or "", n, s, held, kinematic.held,
-                                    out / f"{n:03d}-{s.action}.json")
-            held = kinematic.held
-            ran.append((n, s, scene_json(after, f"after {s.text()}" + (
-                " (FAILED: dropped)" if n == fail_step else ""))))
-        runs = iter(ran)
+        runs, initial, injected = _simulate_kinematic(cell, chosen, fail_step, fail or "",
+                                                      str(failure), out)
     texts = {"000-initial.json": json.dumps(initial, indent=1)}
     for number, step, doc in runs:
         name = f"{number:03d}-{step.action}.json"
@@ -158,6 +149,27 @@ def simulate_command(paths: tuple[Path, ...], init: Path | None, goal: Path | No
     if injected:
         say(injected)
     done(f"{out}: {len(texts) - 1} snapshots for {len(steps)} plan steps")
+
+
+def _simulate_kinematic(cell: Cell, chosen: Sequence[PlanStep], fail_step: int, fail: str,
+                        failure: str, out: Path
+                        ) -> tuple[Iterator[tuple[int, PlanStep, dict[str, Any]]],
+                                   dict[str, Any], str]:
+    """The kinematic twin's run: each step's snapshot document, the initial one, and what the
+    --fail drop did ('' when none was asked)."""
+    from kitcomp.execution.twin import scene_json, simulate, start_scene, twin_for
+
+    kinematic = twin_for(cell, start_scene(cell), cell.compiled.problem.init)
+    initial = scene_json(kinematic.scene, "initial")
+    ran: list[tuple[int, PlanStep, dict[str, Any]]] = []
+    injected, held = "", kinematic.held
+    for n, s, after in simulate(kinematic, chosen, fail_step, failure):
+        if n == fail_step:
+            injected = _dropped(fail, n, s, held, kinematic.held, out / f"{n:03d}-{s.action}.json")
+        held = kinematic.held
+        ran.append((n, s, scene_json(after, f"after {s.text()}" + (
+            " (FAILED: dropped)" if n == fail_step else ""))))
+    return iter(ran), initial, injected
 
 
 def _dropped(fail: str, number: int, step: PlanStep, before: str | None, after: str | None,
