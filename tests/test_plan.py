@@ -283,30 +283,3 @@ def test_lifted_scales(tmp_path: Path) -> None:
     put = [s.args[1] for s in result.steps if s.action == "put-part"]
     assert len(put) == len(set(put)) == 100
     assert validate(model, result.steps) is None
-
-
-def test_lifted_does_not_apply_without_parts(a2b2c1: Compiled) -> None:
-    from dataclasses import replace
-
-    from kitcomp.planning.lifted import abstraction
-
-    def rename(t: str) -> str:
-        return "Widget" if t == "Part" else t
-
-    domain, problem = a2b2c1.domain, a2b2c1.problem
-    types = tuple(sorted((replace(t, name=rename(t.name)) for t in domain.types),
-                         key=lambda t: t.name))
-    no_parts = Compiled(replace(
-        domain, types=types,
-        predicates=tuple(replace(p, params=tuple(map(rename, p.params)))
-                         for p in domain.predicates),
-        actions=tuple(replace(a, parameters=tuple(replace(p, type=rename(p.type))
-                                                   for p in a.parameters))
-                      for a in domain.actions)),
-        replace(problem, objects=tuple(replace(o, type=rename(o.type)) for o in problem.objects)))
-    with pytest.raises(PlanningError, match="needs a Part class"):
-        abstraction(no_parts)
-    ab = abstraction(a2b2c1)
-    assert sorted(ab.groups) == ["part_a_1", "part_b_1", "part_c_1"]
-    assert set(ab.counted) == {"found-part", "part-location-kit", "part-location-partstray",
-                               "part-location-robot", "robot-holds-part"}

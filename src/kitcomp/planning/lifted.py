@@ -1,26 +1,28 @@
-"""The lifted (counted) formulation: plan with interchangeable parts counted, then bind them back.
+"""The lifted (counted) formulation: plan with interchangeable objects counted, then bind them.
 
-Parts (objects of kit:Part or a subclass) that have the same class and the same initial facts up
-to their own name, and that the goal does not name, are interchangeable: part_a_1 ... part_a_50
-of part_a_tray, say. The lifted model keeps one token object per group of interchangeable parts
-(its first member) and turns every predicate over a part that an action changes into a count of
-the group's members it holds for: `(part-location-partstray ?part ?partstray)` becomes
-`(>= (count-part-location-partstray ?part ?partstray) 1)` in a precondition and an
-increase/decrease by 1 in an effect. Predicates over parts that no action changes
-(`origin-part`, `endeffector-type-part`) stay as they are, over the tokens. The lifted model is
-an ordinary `Compiled` value: its PDDL comes from the one emitter (kitcomp.pddl.emit).
+kitcomp.planning.counting finds the class whose objects are counted, its groups of
+interchangeable members and the variants of the actions over a member. The lifted model keeps
+one token per group (its first member) and, per token and local-state pattern, a count
+function: `(count-found-part-and-part-location-partstray part_a_1 part_a_tray part_a_tray)` is
+how many members of part_a_1's group are in part_a_tray and located. A variant's precondition
+asks for one member in its source local state; its effect moves that member to its target.
+Facts over members that no action changes (`origin-part`, `endeffector-type-part`) stay
+predicates over the tokens; a goal fact over a member (whose group is itself) becomes a count
+kept by every variant that changes it. The lifted model is an ordinary `Compiled` value: its
+PDDL comes from the one emitter (kitcomp.pddl.emit).
 
-The planner's lifted plan is then bound to concrete parts by simulating the faithful problem:
-each step that names a token takes the first part of that group for which the concrete action is
-applicable. Counting is an abstraction, not an equivalence, so a lifted "unsolvable" or a plan
-that cannot be bound proves nothing: the caller then plans the faithful problem.
+The counted model is exact for what it keeps: a lifted plan is bound by giving each step the
+first member of its group that is in exactly the step's source local state, so binding cannot
+fail. The pattern search may leave out variants an action has (when the action touches a
+member fact whose other object it does not name), so a lifted "unsolvable" proves nothing: the
+caller then plans the faithful problem.
 """
 
 from __future__ import annotations
 
 import itertools
 from collections import defaultdict
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 from kitcomp.errors import PlanningError
@@ -37,83 +39,45 @@ from kitcomp.model import (
     KittingObject,
     Literal,
     NumericEffect,
+    Parameter,
     PlanStep,
     Problem,
 )
-from kitcomp.model.kitting import natural_key
 from kitcomp.model.numbers import Number
 from kitcomp.model.semantics import GroundStep, Semantics
 from kitcomp.model.soap import condition_key, effect_key
 from kitcomp.model.state import State
-from kitcomp.model.vocabulary import PART
+from kitcomp.planning.counting import (
+    Pattern,
+    Variant,
+    below,
+    groups_of,
+    local_predicates,
+    local_state,
+    member_class,
+    variants,
+)
 
-SIZE_FUNCTION = "group-size"
+#: The most count values the lifted problem may hold (beyond it, plan the faithful problem).
+MAX_VALUES = 2_000_000
 
 
 @dataclass(frozen=True)
 class Abstraction:
-    """The lifted model, and how its tokens stand for groups of interchangeable parts."""
+    """The lifted model, and how its tokens and variants stand for members and actions."""
 
     model: Compiled                              # the faithful model
     lifted: Compiled                             # the counted one
+    member_class: str                            # the class whose objects are counted
     groups: dict[str, tuple[str, ...]]           # token (first member) -> members
-    token_of: dict[str, str]                     # part -> its token
-    counted: dict[str, str]                      # predicate -> its count function
-    part_param: dict[str, int]                   # action -> index of its part parameter
+    token_of: dict[str, str]                     # member -> its token
+    local: dict[str, int]                        # local predicate -> the member's position
+    variants: dict[str, Variant]                 # lifted action -> its variant
 
     @property
     def parts(self) -> int:
-        """How many parts the groups hold."""
+        """How many members the groups hold."""
         return sum(len(m) for m in self.groups.values())
-
-
-def _part_positions(params: Sequence[str], part_types: frozenset[str]) -> list[int]:
-    return [i for i, t in enumerate(params) if t in part_types]
-
-
-def _check_applies(domain: Domain, part_types: frozenset[str]) -> dict[str, int]:
-    """The part parameter of each action; PlanningError where counting does not apply."""
-    why = "the lifted formulation does not apply"
-    if not part_types:
-        raise PlanningError(f"the lifted formulation needs a {PART} class; the domain has none")
-    for p in domain.predicates:
-        if len(_part_positions(p.params, part_types)) > 1:
-            raise PlanningError(f"{why}: predicate {p.name} relates two parts")
-    for f in domain.functions:
-        if _part_positions(f.params, part_types):
-            raise PlanningError(f"{why}: function {f.name} is over parts")
-    part_param: dict[str, int] = {}
-    for a in domain.actions:
-        positions = _part_positions([p.type for p in a.parameters], part_types)
-        if len(positions) > 1:
-            raise PlanningError(f"{why}: action {a.name} takes two parts")
-        if positions:
-            part_param[a.name] = positions[0]
-    return part_param
-
-
-def _groups(problem: Problem, part_types: frozenset[str]) -> dict[str, tuple[str, ...]]:
-    """Parts with the same class and initial facts up to their name, not named by the goal."""
-    parts = [o.name for o in problem.objects if o.type in part_types]
-    part_set = set(parts)
-    facts: dict[str, list[tuple[str, tuple[str, ...]]]] = defaultdict(list)
-    for atom in problem.init:
-        for arg in atom.args:
-            if arg in part_set:
-                facts[arg].append((atom.predicate,
-                                   tuple("?" if a == arg else a for a in atom.args)))
-    named_in_goal = {a for g in problem.goal if isinstance(g, Literal) for a in g.atom.args}
-    by_signature: dict[tuple[object, ...], list[str]] = defaultdict(list)
-    for part in parts:
-        signature: tuple[object, ...] = (problem.object_type(part), tuple(sorted(facts[part])))
-        if part in named_in_goal:
-            signature = (*signature, part)
-        by_signature[signature].append(part)
-    groups = {}
-    for members in by_signature.values():
-        ordered = tuple(sorted(members, key=natural_key))
-        groups[ordered[0]] = ordered
-    return groups
 
 
 def _unique(base: str, taken: set[str]) -> str:
@@ -125,90 +89,151 @@ def _unique(base: str, taken: set[str]) -> str:
     return name
 
 
+@dataclass(frozen=True)
+class _Names:
+    counts: dict[Pattern, str]        # pattern -> its count function
+    shadows: dict[str, str]           # goal predicate over members -> its count function
+
+
 def abstraction(model: Compiled) -> Abstraction:
-    """The lifted model of `model`; PlanningError when the lifted formulation does not apply."""
+    """The lifted model of `model`; PlanningError when counting does not apply."""
     domain, problem = model.domain, model.problem
-    part_types = domain.tree.below(PART) & {t.name for t in domain.types}
-    part_param = _check_applies(domain, frozenset(part_types))
-    changed = {e.atom.predicate for a in domain.actions for e in a.effect
-               if isinstance(e, Literal)}
-    taken = {f.name for f in domain.functions} | {p.name for p in domain.predicates}
-    counted = {p.name: _unique(f"count-{p.name}", taken) for p in domain.predicates
-               if p.name in changed and _part_positions(p.params, frozenset(part_types))}
-    groups = _groups(problem, frozenset(part_types))
-    token_of = {m: token for token, members in groups.items() for m in members}
-    size = _unique(SIZE_FUNCTION, taken)
-    actions = tuple(_lifted_action(a, counted, part_param, size) for a in domain.actions)
-    needs_size = any(isinstance(c, Literal) and not c.positive and c.atom.predicate in counted
-                     for a in domain.actions if a.name in part_param for c in a.precondition)
-    functions = [*domain.functions,
-                 *(FunctionDef(counted[p.name], p.params,
-                               comment=f"For how many of the token's parts {p.name} holds.")
-                   for p in domain.predicates if p.name in counted)]
-    if needs_size:
-        functions.append(FunctionDef(size, (PART,), comment="How many parts the token stands for."))
+    cls = member_class(model)
+    members = below(domain, cls)
+    local = local_predicates(domain, members)
+    groups = groups_of(problem, members)
+    token_of = {m: token for token, ms in groups.items() for m in ms}
+    initial = _local_states(problem.init, token_of, local)
+    found = variants(domain, members, local, {p for p, _ in initial.values()})
+    taken = {f.name for f in domain.functions} | {p.name for p in domain.predicates} | {
+        a.name for a in domain.actions}
+    patterns = sorted({p for v in found for p in (v.source, v.target)}
+                      | {p for p, _ in initial.values()})
+    names = _Names({p: _unique(f"count-{'-and-'.join(p) or 'none'}", taken) for p in patterns},
+                   {g.atom.predicate: _unique(f"count-{g.atom.predicate}", taken)
+                    for g in problem.goal if isinstance(g, Literal)
+                    and g.atom.predicate in local and set(g.atom.args) & set(token_of)})
+    named = _name_variants(found, taken)
+    actions = [a for a in domain.actions if not any(p.type in members for p in a.parameters)]
+    actions += [lifted for name, v in named.items()
+                if (lifted := _lifted_action(domain.action(v.action), v, name, names, local))]
+    kept = {a.name for a in actions}
+    count_defs = _count_functions(domain, cls, names, local)
+    functions = [*domain.functions, *count_defs]
     lifted_domain = replace(
-        domain, predicates=tuple(p for p in domain.predicates if p.name not in counted),
-        functions=tuple(sorted(functions, key=lambda f: f.name)), actions=actions)
-    lifted_problem = _lifted_problem(model, groups, token_of, counted,
-                                     size if needs_size else None)
-    return Abstraction(model, Compiled(lifted_domain, lifted_problem), groups, token_of,
-                       counted, part_param)
+        domain, predicates=tuple(p for p in domain.predicates if p.name not in local),
+        functions=tuple(sorted(functions, key=lambda f: f.name)),
+        actions=tuple(sorted(actions, key=lambda a: a.name)))
+    lifted_problem = _lifted_problem(model, groups, token_of, initial, names, local,
+                                     {f.name: f.params[1:] for f in count_defs})
+    return Abstraction(model, Compiled(lifted_domain, lifted_problem), cls, groups, token_of,
+                       local, {n: v for n, v in named.items() if n in kept})
 
 
-def _count(atom: Atom, counted: dict[str, str]) -> FunctionTerm:
-    return FunctionTerm(counted[atom.predicate], atom.args)
+def _local_states(atoms: Sequence[Atom] | frozenset[Atom], token_of: dict[str, str],
+                  local: dict[str, int]) -> dict[str, tuple[Pattern, tuple[str, ...]]]:
+    """Each member's local state in `atoms`."""
+    facts: dict[str, list[Atom]] = {m: [] for m in token_of}
+    for atom in atoms:
+        position = local.get(atom.predicate)
+        if position is not None:
+            facts[atom.args[position]].append(atom)
+    return {m: local_state(fs, m, local) for m, fs in facts.items()}
 
 
-def _lifted_action(a: Action, counted: dict[str, str], part_param: dict[str, int],
-                   size: str) -> Action:
-    part_var = a.parameters[part_param[a.name]].name if a.name in part_param else None
-    pre: list[Condition] = []
-    for c in a.precondition:
-        if isinstance(c, Literal) and c.atom.predicate in counted:
-            if c.positive:
-                pre.append(Comparison(">=", _count(c.atom, counted), 1))
-            elif part_var is not None:
-                pre.append(Comparison("<", _count(c.atom, counted),
-                                      FunctionTerm(size, (part_var,))))
-            else:
-                pre.append(Comparison("<", _count(c.atom, counted), 1))
-        else:
-            pre.append(c)
-    held = {c.atom for c in a.precondition if isinstance(c, Literal) and c.positive}
-    pre += [Comparison(">=", _count(e.atom, counted), 1) for e in a.effect
-            if isinstance(e, Literal) and not e.positive and e.atom.predicate in counted
-            and e.atom not in held]
-    effect: list[EffectItem] = [
-        NumericEffect("increase" if e.positive else "decrease", _count(e.atom, counted), 1)
-        if isinstance(e, Literal) and e.atom.predicate in counted else e for e in a.effect]
-    return Action(a.name, a.parameters, tuple(sorted(set(pre), key=condition_key)),
+def _name_variants(found: Sequence[Variant], taken: set[str]) -> dict[str, Variant]:
+    by_action: dict[str, list[Variant]] = defaultdict(list)
+    for v in sorted(found, key=lambda v: (v.action, v.source, v.target, v.source_args)):
+        by_action[v.action].append(v)
+    named: dict[str, Variant] = {}
+    for action, vs in by_action.items():
+        for k, v in enumerate(vs, start=1):
+            name = action if len(vs) == 1 else _unique(f"{action}-{k}", taken)
+            named[name] = replace(v, name=name)
+    return named
+
+
+def _count(names: _Names, pattern: Pattern, member: str, args: Sequence[str]) -> FunctionTerm:
+    return FunctionTerm(names.counts[pattern], (member, *args))
+
+
+def _lifted_action(a: Action, v: Variant, name: str, names: _Names, local: dict[str, int]
+                   ) -> Action | None:
+    """The variant as an action; None when it changes nothing."""
+    def is_local(item: Condition | EffectItem) -> bool:
+        return (isinstance(item, Literal) and item.atom.predicate in local
+                and v.member in item.atom.args)
+
+    source = _count(names, v.source, v.member, v.source_args)
+    target = _count(names, v.target, v.member, v.target_args)
+    if source == target and any(is_local(e) for e in a.effect):
+        return None     # the member's facts are as the step makes them already (looking for a
+        #                 part found): left out, which can lose plans only (the faithful has them)
+    pre: list[Condition] = [c for c in a.precondition if not is_local(c)]
+    pre.append(Comparison(">=", source, 1))
+    effect: list[EffectItem] = [e for e in a.effect if not is_local(e)]
+    if source != target:
+        effect += [NumericEffect("decrease", source, 1), NumericEffect("increase", target, 1)]
+    for changes, update in ((v.added, "increase"), (v.deleted, "decrease")):
+        effect += [NumericEffect(update, FunctionTerm(names.shadows[p], (v.member, *(
+            (o,) if o else ()))), 1) for p, o in changes if p in names.shadows]
+    if not effect:
+        return None
+    params = (*a.parameters, *(Parameter(n, t) for n, t in v.extras))
+    return Action(name, params, tuple(sorted(set(pre), key=condition_key)),
                   tuple(sorted(set(effect), key=effect_key)), a.iri, a.comment)
 
 
+def _count_functions(domain: Domain, cls: str, names: _Names,
+                     local: dict[str, int]) -> list[FunctionDef]:
+    def other(p: str) -> tuple[str, ...]:
+        params = domain.predicate(p).params
+        return () if len(params) == 1 else (params[1 - local[p]],)
+
+    out = [FunctionDef(fn, (cls, *(t for p in pattern for t in other(p))),
+                       comment=f"How many of the token's members hold just: "
+                               f"{', '.join(pattern) or 'none of the changing facts'}.")
+           for pattern, fn in names.counts.items()]
+    out += [FunctionDef(fn, (cls, *other(p)), comment=f"For how many of the token's members "
+                                                      f"{p} holds.")
+            for p, fn in names.shadows.items()]
+    return out
+
+
 def _lifted_problem(model: Compiled, groups: dict[str, tuple[str, ...]],
-                    token_of: dict[str, str], counted: dict[str, str],
-                    size: str | None) -> Problem:
-    problem = model.problem
+                    token_of: dict[str, str],
+                    initial: dict[str, tuple[Pattern, tuple[str, ...]]], names: _Names,
+                    local: dict[str, int], others: dict[str, tuple[str, ...]]) -> Problem:
+    problem, domain = model.problem, model.domain
     kept = [o for o in problem.objects if o.name not in token_of or o.name in groups]
-    plain: set[Atom] = set()
+    plain = {Atom(a.predicate, tuple(token_of.get(x, x) for x in a.args))
+             for a in problem.init if a.predicate not in local}
     counts: dict[FunctionTerm, int] = defaultdict(int)
+    for member, (pattern, args) in initial.items():
+        counts[_count(names, pattern, token_of[member], args)] += 1
     for atom in problem.init:
-        args = tuple(token_of.get(a, a) for a in atom.args)
-        if atom.predicate in counted:
-            counts[FunctionTerm(counted[atom.predicate], args)] += 1
-        else:
-            plain.add(Atom(atom.predicate, args))
+        if atom.predicate in names.shadows:
+            counts[_shadow(names, atom, token_of, local)] += 1
     values: dict[FunctionTerm, Number] = dict(problem.values)
-    for predicate, function in counted.items():
-        for args in _ground_args(model.domain, kept, model.domain.predicate(predicate).params):
-            values[FunctionTerm(function, args)] = counts.get(FunctionTerm(function, args), 0)
-    if size is not None:
-        for token, members in groups.items():
-            values[FunctionTerm(size, (token,))] = len(members)
-    goal = tuple(_lifted_goal(g, token_of, counted) for g in problem.goal)
+    tokens = sorted(groups)
+    for fn, params in others.items():
+        for args in _ground_args(domain, kept, params):
+            for token in tokens:
+                term = FunctionTerm(fn, (token, *args))
+                values[term] = counts.get(term, 0)
+        if len(values) > MAX_VALUES:
+            raise PlanningError(f"the counted formulation does not apply: more than "
+                                f"{MAX_VALUES:,} counts")
+    goal = tuple(_lifted_goal(g, token_of, names, local) for g in problem.goal)
     return replace(problem, objects=tuple(kept), init=tuple(sorted(plain)),
                    values=tuple(sorted(values.items())), goal=goal)
+
+
+def _shadow(names: _Names, atom: Atom, token_of: dict[str, str],
+            local: dict[str, int]) -> FunctionTerm:
+    position = local[atom.predicate]
+    rest = atom.args[:position] + atom.args[position + 1:]
+    return FunctionTerm(names.shadows[atom.predicate], (token_of[atom.args[position]], *rest))
 
 
 def _ground_args(domain: Domain, objects: Sequence[KittingObject],
@@ -217,59 +242,58 @@ def _ground_args(domain: Domain, objects: Sequence[KittingObject],
     return list(itertools.product(*choices))
 
 
-def _lifted_goal(g: Literal | Comparison, token_of: dict[str, str],
-                 counted: dict[str, str]) -> Literal | Comparison:
+def _lifted_goal(g: Literal | Comparison, token_of: dict[str, str], names: _Names,
+                 local: dict[str, int]) -> Literal | Comparison:
     if isinstance(g, Comparison):
         return g
-    atom = Atom(g.atom.predicate, tuple(token_of.get(a, a) for a in g.atom.args))
-    if atom.predicate not in counted:
-        return Literal(atom, g.positive)
-    return Comparison(">=" if g.positive else "<", _count(atom, counted), 1)
+    if g.atom.predicate in names.shadows:
+        term = _shadow(names, g.atom, token_of, local)
+        return Comparison(">=" if g.positive else "<", term, 1)
+    return Literal(Atom(g.atom.predicate, tuple(token_of.get(a, a) for a in g.atom.args)),
+                   g.positive)
 
 
 # ------------------------------------------------------------------------------------- binding
 
 
 class BindError(Exception):
-    """A lifted step has no concrete part that makes it applicable."""
+    """A lifted step has no concrete member that makes it applicable."""
 
 
 def bind(ab: Abstraction, steps: Sequence[PlanStep], state: State | None = None
          ) -> list[PlanStep]:
-    """Concrete steps for lifted steps (tokens for parts), followed from `state` (the faithful
-    problem's init)."""
+    """Concrete steps for lifted steps (tokens for members), followed from `state` (the
+    faithful problem's init): each step takes the first member of its group in exactly its
+    source local state."""
     domain = ab.model.domain
     semantics = Semantics(domain)
     state = state if state is not None else State.initial(ab.model.problem)
+    pools: dict[tuple[str, Pattern, tuple[str, ...]], dict[str, None]] = defaultdict(dict)
+    for member, (pattern, args) in sorted(_local_states(state.atoms, ab.token_of,
+                                                        ab.local).items()):
+        pools[(ab.token_of[member], pattern, args)][member] = None
     bound: list[PlanStep] = []
-    # where the last member bound by each action (and token) was: parts move through a group in
-    # order, so the next applicable one is usually right after it
-    last: dict[tuple[str, str], int] = {}
     for i, step in enumerate(steps, start=1):
-        action = domain.action(step.action)
-        position = ab.part_param.get(step.action)
-        for k, concrete in _candidates(ab, step, position, last):
-            g = GroundStep(PlanStep(step.action, concrete), action)
-            if semantics.applies(state, g):
-                state = semantics.successor(state, g)
-                bound.append(g.step)
-                if position is not None:
-                    last[(step.action, step.args[position])] = k
-                break
-        else:
-            raise BindError(f"lifted step {i} {step.text()} has no applicable concrete part")
+        v = ab.variants.get(step.action)
+        action = domain.action(v.action if v is not None else step.action)
+        concrete = step
+        if v is not None:
+            binding = dict(zip([*(p.name for p in action.parameters), *(n for n, _ in v.extras)],
+                               step.args, strict=True))
+            token = binding[v.member]
+            pool = pools.get((token, v.source, tuple(binding[a] for a in v.source_args)))
+            if not pool:
+                raise BindError(f"lifted step {i} {step.text()} has no member of {token}'s "
+                                "group in its source state")
+            member = next(iter(pool))
+            del pool[member]
+            pools[(token, v.target, tuple(binding[a] for a in v.target_args))][member] = None
+            concrete = PlanStep(action.name, tuple(member if p.name == v.member
+                                                   else binding[p.name]
+                                                   for p in action.parameters))
+        g = GroundStep(concrete, action)
+        if not semantics.applies(state, g):
+            raise BindError(f"lifted step {i} {step.text()}: {concrete.text()} does not apply")
+        state = semantics.successor(state, g)
+        bound.append(concrete)
     return bound
-
-
-def _candidates(ab: Abstraction, step: PlanStep, position: int | None,
-                last: dict[tuple[str, str], int]) -> Iterator[tuple[int, tuple[str, ...]]]:
-    """The concrete argument tuples a lifted step may stand for, from the last one bound on."""
-    args = step.args
-    if position is None:
-        yield 0, args
-        return
-    token = args[position]
-    members = ab.groups.get(token, (token,))
-    start = last.get((step.action, token), 0)
-    for k in itertools.chain(range(start, len(members)), range(start)):
-        yield k, (*args[:position], members[k], *args[position + 1:])
