@@ -107,9 +107,13 @@ def test_a_failed_sub_problem_falls_back_to_the_whole_problem(three: Compiled) -
     result = plan(model, strategy="per-kit")
     assert result.solved, result.message
     assert result.strategy == "whole"
-    assert result.message.startswith(f"per-kit: the sub-problem of {KITS[1]} (2 of 3) has no "
-                                     "plan: ENHSP: ")
-    assert "; whole: " in result.message
+    # each step of the fallback says its outcome, in order: counted, faithful, whole
+    lifted, faithful, whole = result.message.split("; ")
+    assert lifted.startswith(f"per-kit lifted: the sub-problem of {KITS[1]} (2 of 3) has no "
+                             "plan: ENHSP: ")
+    assert faithful.startswith(f"per-kit faithful: the sub-problem of {KITS[1]} (2 of 3) has "
+                               "no plan: ENHSP: ")
+    assert whole.startswith("whole: ")
     assert not any(s.action == "put-kit" and KITS[0] in s.args for s in result.steps)
 
 

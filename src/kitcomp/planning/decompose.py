@@ -42,6 +42,7 @@ from kitcomp.model import (
     FunctionTerm,
     KittingObject,
     Literal,
+    NumericEffect,
     PlanStep,
     Problem,
     Status,
@@ -101,6 +102,24 @@ def split_goal(model: Compiled) -> Split | None:
                 ordered = tuple((k, tuple(groups[k])) for k in sorted(groups, key=natural_key))
                 best = (rank, Split(key_type, ordered))
     return best[1] if best is not None else None
+
+
+def shared_condition(model: Compiled, split: Split) -> str:
+    """Why planning `split` kit by kit is not sound: a goal condition of one key that names a
+    fact or value no key names and some action changes (another key's steps may change it
+    after the key's sub-plan reached it); '' when there is none."""
+    changed = {(e.term.function if isinstance(e, NumericEffect) else e.atom.predicate)
+               for a in model.domain.actions for e in a.effect}
+    keys = set(split.keys)
+    for key, goal in split.groups:
+        for c in goal:
+            named = [(c.atom.text(), c.atom.predicate, c.atom.args)] if isinstance(c, Literal) \
+                else [(t.text(), t.function, t.args) for t in c.terms()]
+            for text, name, args in named:
+                if name in changed and not keys & set(args):
+                    return (f"goal condition {c.text()} of {key} names {text}, which the "
+                            f"steps of other {split.key_type} objects may change")
+    return ""
 
 
 # ---------------------------------------------------------------------------------------------

@@ -52,6 +52,11 @@ GBFS_HADD = "-h hadd -s gbfs"
 ENHSP_DEFAULT = "sat-hmrphj"
 #: The lifted (counted) problem's default: fastest or close on every cell, complete, shortest.
 ENHSP_LIFTED_DEFAULT = GBFS_HADD
+#: The default for a kit's counted sub-problem: gbfs/hadd with helpful actions. As fast as
+#: gbfs/hadd on plain kitting per kit, and it solves the sub-problems of a flag that must be set
+#: before a step (inspection) in about a second where gbfs/hadd takes minutes
+#: (benchmarks/counting.py); it prunes, so its "unsolvable" is confirmed by a complete search.
+ENHSP_PER_KIT_LIFTED = "-h hadd -s gbfs -ha true"
 #: A complete configuration, to confirm a pruning search's "Problem unsolvable".
 ENHSP_COMPLETE = GBFS_HADD
 #: Presets whose search prunes (helpful actions / transitions): exhausting it proves nothing.

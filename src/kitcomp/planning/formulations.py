@@ -21,10 +21,12 @@ from typing import Literal
 from kitcomp.errors import PlanningError
 from kitcomp.model import Compiled, PlanResult, PlanStep, Status
 from kitcomp.model.state import State
-from kitcomp.planning.decompose import Split, plan_per_kit, split_goal
+from kitcomp.planning.decompose import Split, plan_per_kit, shared_condition, split_goal
 from kitcomp.planning.engine import Config, Formulation, needs, refusal
+from kitcomp.planning.enhsp import ENHSP_PER_KIT_LIFTED
 from kitcomp.planning.flow import Request, solve, unsolved, validated
 from kitcomp.planning.lifted import Abstraction, BindError, abstraction, bind
+from kitcomp.planning.narrowing import narrowed
 from kitcomp.progress import Progress, reported
 
 Strategy = Literal["auto", "whole", "per-kit"]
@@ -93,38 +95,50 @@ def fallback(request: Request, model: Compiled, config: Config, times: dict[str,
                    times=merged, message=f"lifted: {why}; faithful: {result.message}")
 
 
-def strategy_split(ab: Abstraction | None, model: Compiled, strategy: Strategy
-                   ) -> tuple[Split | None, str]:
+def strategy_split(model: Compiled, strategy: Strategy) -> tuple[Split | None, str]:
     """The split to plan per kit (None: plan whole), and a note when per-kit was asked for but
-    does not apply."""
+    does not apply or the split would not be sound."""
     if strategy == "whole":
         return None, ""
-    split = split_goal(ab.lifted if ab is not None else model)
+    split = split_goal(model)
     if split is None:
         return None, ("per-kit: the goal does not split into independent parts (a condition "
                       "ties two of them, or there is one)" if strategy == "per-kit" else "")
+    shared = shared_condition(model, split)
+    if shared:
+        return None, f"per-kit: not sound, {shared}"
     if strategy == "auto" and len(split.groups) < PER_KIT_FROM:
         return None, ""
     return split, ""
 
 
 def per_kit(request: Request, model: Compiled, ab: Abstraction | None, config: Config,
-            split: Split, progress: Progress) -> PlanResult | tuple[str, dict[str, float]]:
-    """Plan kit by kit; the result, or why the whole problem must be planned instead and the
-    seconds spent."""
+            progress: Progress) -> PlanResult | tuple[str, dict[str, float]]:
+    """Plan kit by kit (the counted model when `ab` is given, else the faithful one, each
+    kit's sub-problem narrowed to what it can use); the validated result, or why the next step
+    of the fallback must be tried and the seconds spent."""
     target = ab.lifted if ab is not None else model
+    split = split_goal(target)
+    if split is None:
+        return "the goal does not split", {}
     planner_seconds: list[float] = []
 
-    def sub_solve(sub: Compiled) -> tuple[Status, Sequence[PlanStep], str]:
+    def run(sub: Compiled) -> tuple[Status, Sequence[PlanStep], str]:
         found = solve(request, config, sub)
         planner_seconds.append(found.verdict.seconds)
         return found.verdict.status, found.steps, found.verdict.message
 
+    def sub_solve(sub: Compiled) -> tuple[Status, Sequence[PlanStep], str]:
+        narrow = sub if ab is not None else narrowed(sub)
+        outcome = run(narrow)
+        return run(sub) if outcome[0] == "unsolvable" and narrow is not sub else outcome
+
     started = time.perf_counter()
     outcome = plan_per_kit(target, split, sub_solve, progress)
     times = {"plan": time.perf_counter() - started, "planner": sum(planner_seconds)}
+    failed = {"per-kit": times["plan"], "planner": times["planner"]}
     if outcome.status != "solved":
-        return outcome.message, {"per-kit": times["plan"], "planner": times["planner"]}
+        return outcome.message, failed
     steps, label = outcome.steps, config.label
     if ab is not None:
         label = _label(ab, label)
@@ -133,46 +147,76 @@ def per_kit(request: Request, model: Compiled, ab: Abstraction | None, config: C
             steps = reported(progress, "binding parts", 1, lambda: tuple(bind(
                 ab, outcome.steps, State.initial(model.problem))))
         except BindError as e:
-            return str(e), {"per-kit": times["plan"], "planner": times["planner"]}
+            return str(e), failed
         times["bind"] = time.perf_counter() - started
-    return validated(request, model, steps, label, times, "the per-kit plan does not validate "
-                     "against the faithful problem", f"planned per {split.key_type} "
-                     f"({outcome.message}) and validated against the faithful problem",
-                     strategy="per-kit")
+    result = validated(request, model, steps, label, times, "the per-kit plan does not "
+                       "validate against the faithful problem", f"planned per "
+                       f"{split.key_type} ({outcome.message}) and validated against the "
+                       "faithful problem", strategy="per-kit")
+    return result if result.status == "solved" else (result.message, failed)
+
+
+def _counted(request: Request, model: Compiled) -> tuple[Abstraction | None, str]:
+    """The counted model, or why it cannot be planned."""
+    try:
+        ab = abstraction(model)
+    except PlanningError as e:
+        return None, str(e)
+    refused = refusal(request.engine.name, request.engine.supports(), needs(ab.lifted))
+    return (None, refused) if refused else (ab, "")
 
 
 def plan_model(request: Request, model: Compiled, formulation: Formulation,
                strategy: Strategy, progress: Progress) -> PlanResult:
-    """Plan a model as `formulation` and `strategy` say (see the module docstring)."""
+    """Plan a model as `formulation` and `strategy` say: per kit on the counted model, then per
+    kit on the faithful one, then the whole problem (see the module docstring)."""
     started = time.perf_counter()
-    ab, config = None, request.engine.configure(request.text, formulation)
+    ab, config, notes = None, request.engine.configure(request.text, formulation), []
+    faithful_config = config
     if formulation == "lifted":
-        try:
-            ab = abstraction(model)
-        except PlanningError as e:
-            return _compiled(started, fallback(request, model, config, {}, "lifted", str(e)))
-        refused = refusal(request.engine.name, request.engine.supports(), needs(ab.lifted))
-        if refused:
-            return _compiled(started, fallback(request, model, config, {}, "lifted", refused))
-    split, note = strategy_split(ab, model, strategy)
+        ab, why = _counted(request, model)
+        faithful_config = request.engine.configure(config.faithful, "faithful")
+        if ab is None:
+            notes.append(f"lifted: {why}")
+    split, note = strategy_split(model, strategy)
+    notes += [note] if note else []
     spent = {"compile": time.perf_counter() - started}
     if split is not None:
-        done = per_kit(request, model, ab, config, split, progress)
-        if isinstance(done, PlanResult):
-            return replace(done, times={**done.times, **spent})
-        why, per_kit_times = done
-        spent.update(per_kit_times)
-        left = request.left()
-        if left is not None and left <= 0:
-            return request.result("timeout", config.label, spent,
-                                  f"no plan within {request.timeout:g} s (per-kit: {why})",
-                                  strategy="per-kit")
-        note = f"per-kit: {why}"
-    result = lifted(request, model, ab, config) if ab is not None else \
-        faithful(request, model, config)
+        tries = [("lifted", ab, _per_kit_config(request, config))] if ab is not None else []
+        for name, counted, cfg in [*tries, ("faithful", None, faithful_config)]:
+            done = per_kit(request, model, counted, cfg, progress)
+            if isinstance(done, PlanResult):
+                return _noted(replace(done, times={**done.times, **spent}), notes)
+            why, per_kit_times = done
+            spent = {k: spent.get(k, 0.0) + per_kit_times.get(k, 0.0)
+                     for k in {*spent, *per_kit_times}}
+            notes.append(f"per-kit {name}: {why}")
+            left = request.left()
+            if left is not None and left <= 0:
+                return request.result("timeout", config.label, spent,
+                                      f"no plan within {request.timeout:g} s "
+                                      f"({'; '.join(notes)})", strategy="per-kit")
+    if ab is not None:
+        result = lifted(request, model, ab, config)
+    elif formulation == "lifted":
+        result = faithful(request, model, faithful_config)
+        result = replace(result, configuration=f"lifted, then {result.configuration} "
+                                               "(faithful)")
+    else:
+        result = faithful(request, model, config)
     result = replace(result, times={**result.times, **spent})
-    return replace(result, message=f"{note}; whole: {result.message}") if note else result
+    return _noted(result, notes, "whole: " if split is not None or notes else "")
 
 
-def _compiled(started: float, result: PlanResult) -> PlanResult:
-    return replace(result, times={**result.times, "compile": time.perf_counter() - started})
+def _per_kit_config(request: Request, config: Config) -> Config:
+    """The configuration of the kits' counted sub-problems: ENHSP's per-kit default unless one
+    was given."""
+    if request.text is None and request.engine.name == "enhsp":
+        return request.engine.configure(ENHSP_PER_KIT_LIFTED, "lifted")
+    return config
+
+
+def _noted(result: PlanResult, notes: Sequence[str], whole: str = "") -> PlanResult:
+    if not notes:
+        return result
+    return replace(result, message=f"{'; '.join(notes)}; {whole}{result.message}")
