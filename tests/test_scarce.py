@@ -1,0 +1,75 @@
+"""Every strategy gives the same verdict on scarce resources and goals over shared fluents:
+fewer parts than the kits need, uneven kits, a goal comparison naming a fluent all kits change."""
+
+from __future__ import annotations
+
+import random
+from dataclasses import replace
+
+import pytest
+
+import kitcomp
+from kitcomp.model import Comparison, Compiled, FunctionTerm
+from kitcomp.planning import plan
+from kitcomp.tools.generate import spec_for, write_cell
+
+from .conftest import needs_java
+
+KITS = 3
+
+
+@pytest.fixture(scope="module")
+def base(tmp_path_factory: pytest.TempPathFactory) -> Compiled:
+    out = tmp_path_factory.mktemp("cells") / "scarce"
+    write_cell(spec_for(2, 2, KITS), out)        # 3 kits of a1b1: 3 parts in each tray
+    return kitcomp.load(out)
+
+
+def _shared(model: Compiled, kit: str, tray: str) -> Comparison:
+    """`(>= (quantity-partstray TRAY) (quantity-kit KIT TRAY))`: the issue's shared-fluent goal."""
+    return Comparison(">=", FunctionTerm("quantity-partstray", (tray,)),
+                      FunctionTerm("quantity-kit", (kit, tray)))
+
+
+def _variant(model: Compiled, rng: random.Random) -> Compiled:
+    problem = model.problem
+    kits = sorted(o.name for o in problem.objects if o.type == "Kit")
+    trays = sorted(o.name for o in problem.objects if o.type == "PartsTray")
+    values = dict(problem.values)
+    for kit in kits:                                     # uneven kits
+        for tray in trays:
+            values[FunctionTerm("capacity-kit", (kit, tray))] = rng.randint(0, 2)
+    parts = sorted(o.name for o in problem.objects if o.type == "Part")
+    dropped = set(rng.sample(parts, rng.randint(0, 3)))  # fewer parts than the kits need
+    for tray in trays:
+        left = [a for a in problem.init if a.predicate == "part-location-partstray"
+                and a.args[1] == tray and a.args[0] not in dropped]
+        values[FunctionTerm("quantity-partstray", (tray,))] = len(left)
+    goal = list(problem.goal)
+    if rng.random() < 0.5:                               # a goal over a shared fluent
+        goal.append(_shared(model, rng.choice(kits), rng.choice(trays)))
+    return replace(model, problem=replace(
+        problem, objects=tuple(o for o in problem.objects if o.name not in dropped),
+        init=tuple(a for a in problem.init if not dropped.intersection(a.args)),
+        values=tuple(sorted(values.items())), goal=tuple(goal)))
+
+
+@needs_java
+def test_the_shared_fluent_goal_has_one_verdict(base: Compiled) -> None:
+    kits = sorted(o.name for o in base.problem.objects if o.type == "Kit")
+    model = replace(base, problem=replace(base.problem, goal=(
+        *base.problem.goal, _shared(base, kits[0], "part_a_tray"))))
+    verdicts = {s: plan(model, strategy=s, timeout=60) for s in ("whole", "per-kit", "auto")}
+    assert {r.status for r in verdicts.values()} == {"unsolvable"}, {
+        s: r.message for s, r in verdicts.items()}
+    assert "per-kit: not sound, goal condition" in verdicts["per-kit"].message
+
+
+@needs_java
+@pytest.mark.parametrize("seed", range(30))
+def test_scarce_variants_have_one_verdict(base: Compiled, seed: int) -> None:
+    model = _variant(base, random.Random(seed))
+    verdicts = {s: plan(model, strategy=s, timeout=60) for s in ("whole", "per-kit", "auto")}
+    statuses = {r.status for r in verdicts.values()}
+    assert len(statuses) == 1 and statuses <= {"solved", "unsolvable"}, {
+        s: (r.status, r.message) for s, r in verdicts.items()}
