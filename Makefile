@@ -56,6 +56,7 @@ bench: install check-java
 	$(BIN)/python -m benchmarks.relations
 	$(BIN)/python -m benchmarks.perception
 	$(BIN)/python -m benchmarks.plan
+	$(BIN)/python -m benchmarks.counting
 	$(BIN)/python -m benchmarks.startup
 	$(BIN)/python -m benchmarks.scale
 	$(BIN)/python -m benchmarks.cell

@@ -14,8 +14,8 @@ RESULTS = ROOT / "benchmarks" / "results"
 README = ROOT / "README.md"
 START, END = "<!-- benchmarks: start -->", "<!-- benchmarks: end -->"
 #: Results files in the order the README shows them.
-ORDER = ("cell", "plan", "startup", "scale", "reasons", "perception", "compile", "relations",
-         "twin")
+ORDER = ("cell", "plan", "counting", "startup", "scale", "reasons", "perception", "compile",
+         "relations", "twin")
 
 
 def _part(path: Path) -> str:

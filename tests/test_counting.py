@@ -11,7 +11,6 @@ import pytest
 from benchmarks.inspection import INSPECT, with_inspection
 
 import kitcomp
-from kitcomp.errors import PlanningError
 from kitcomp.model import Action, Atom, Compiled, Literal, Parameter, PlanStep, PredicateDef
 from kitcomp.model.semantics import GroundStep, Semantics, follow
 from kitcomp.model.soap import condition_key, effect_key
@@ -65,16 +64,19 @@ def test_the_counted_class_is_found_from_the_domain(a2b2c1: Compiled) -> None:
     assert widgets.groups == ab.groups
 
 
-def test_nothing_interchangeable_is_said(a2b2c1: Compiled) -> None:
-    """One part of each kind: counting saves nothing, and says so."""
+def test_one_part_of_each_kind_is_counted_one_by_one(a2b2c1: Compiled) -> None:
+    """Nothing interchangeable: every group is one part, and binding gives each step its part."""
     ab = abstraction(a2b2c1)
     extra = {m for members in ab.groups.values() for m in members[1:]}
     problem = a2b2c1.problem
     model = replace(a2b2c1, problem=replace(
         problem, objects=tuple(o for o in problem.objects if o.name not in extra),
         init=tuple(a for a in problem.init if not extra.intersection(a.args))))
-    with pytest.raises(PlanningError, match="no class has interchangeable objects"):
-        abstraction(model)
+    single = abstraction(model)
+    assert single.member_class == "Part"
+    assert all(len(m) == 1 for m in single.groups.values())
+    walked = _walk(single.lifted, random.Random(1), 40)
+    assert follow(model, bind(single, walked)).refusal is None
 
 
 @needs_java

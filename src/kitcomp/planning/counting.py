@@ -5,8 +5,10 @@ local states its members move through.
 object of C (no predicate with two parameters of C or below, no action with two), no function
 takes one, and no parameter is typed by a class above C (that could hold a member or not).
 Such a class is found from the domain alone: among the classes that qualify, the one whose
-objects fall into the fewest groups for their number (the most objects saved), then the most
-general one. Part is one such class in kitting; a Workpiece is one in machine tending.
+objects fall into the fewest groups for their number (the most objects saved), then the one
+with the most objects, then the most general one (groups of one member each when no class
+saves anything: the counted model is then the faithful one, still exact). Part is one such
+class in kitting; a Workpiece is one in machine tending.
 
 **Groups.** Objects of C with the same class and the same initial facts up to their own name,
 that the goal does not name, are interchangeable: a permutation of them maps the problem onto
@@ -63,28 +65,32 @@ def below(domain: Domain, cls: str) -> frozenset[str]:
     return frozenset(domain.tree.below(cls) & {t.name for t in domain.types}) | {cls}
 
 
-def _why_not(domain: Domain, cls: str) -> str:
-    """Why counting cannot apply to `cls` ('' when it can)."""
+def _why_not(model: Compiled, cls: str) -> str:
+    """Why counting cannot apply to `cls` ('' when it can). A parameter typed by a class above
+    `cls` may hold a member only where nothing tracks it: a predicate no action changes (the
+    same for every member of a group), a function with no value for a member (undefined in
+    both models)."""
+    domain, problem = model.domain, model.problem
     members = below(domain, cls)
     above = set(domain.ancestors(cls)) - members
-
-    def positions(types: Iterable[str]) -> int | str:
-        ts = list(types)
-        if any(t in above for t in ts):
-            return "above"
-        return sum(t in members for t in ts)
-
+    changed = {e.atom.predicate for a in domain.actions for e in a.effect
+               if isinstance(e, Literal)}
+    member_names = {o.name for o in problem.objects if o.type in members}
     for p in domain.predicates:
-        n = positions(p.params)
-        if n == "above" or (isinstance(n, int) and n > 1):
-            return f"predicate {p.name} may relate two {cls} objects"
+        if sum(t in members for t in p.params) > 1:
+            return f"predicate {p.name} relates two {cls} objects"
+        if p.name in changed and any(t in above for t in p.params):
+            return f"predicate {p.name}, which actions change, may take a {cls} object"
     for f in domain.functions:
-        if positions(f.params) != 0:
-            return f"function {f.name} may take a {cls} object"
+        if any(t in members for t in f.params):
+            return f"function {f.name} takes a {cls} object"
+        if any(t in above for t in f.params) and any(
+                term.function == f.name and member_names.intersection(term.args)
+                for term, _ in problem.values):
+            return f"function {f.name} has a value for a {cls} object"
     for a in domain.actions:
-        n = positions(p.type for p in a.parameters)
-        if n == "above" or (isinstance(n, int) and n > 1):
-            return f"action {a.name} may take two {cls} objects"
+        if sum(p.type in members for p in a.parameters) > 1:
+            return f"action {a.name} takes two {cls} objects"
     return ""
 
 
@@ -115,22 +121,22 @@ def groups_of(problem: Problem, members: frozenset[str]) -> dict[str, tuple[str,
 
 def member_class(model: Compiled) -> str:
     """The class whose objects are counted (see the module's docstring); PlanningError when
-    no class has interchangeable objects."""
+    no class of two or more objects can be counted."""
     domain, problem = model.domain, model.problem
-    best: tuple[tuple[int, int, str], str] | None = None
+    best: tuple[tuple[int, int, int, str], str] | None = None
     reasons: list[str] = []
     for t in sorted(t.name for t in domain.types):
         members = below(domain, t)
         count = sum(o.type in members for o in problem.objects)
         if count < 2:
             continue
-        why = _why_not(domain, t)
+        why = _why_not(model, t)
         if why:
             reasons.append(why)
             continue
         saved = count - len(groups_of(problem, members))
-        rank = (saved, -len(domain.ancestors(t)), t)
-        if saved > 0 and (best is None or rank[:2] > best[0][:2]):
+        rank = (saved, count, -len(domain.ancestors(t)), t)
+        if best is None or rank[:3] > best[0][:3]:
             best = (rank, t)
     if best is None:
         return _refuse(reasons)
@@ -138,8 +144,7 @@ def member_class(model: Compiled) -> str:
 
 
 def _refuse(reasons: Sequence[str]) -> str:
-    raise PlanningError(f"{_WHY}: no class has interchangeable objects (objects with the "
-                        "same facts that the goal does not name)"
+    raise PlanningError(f"{_WHY}: no class of two or more objects can be counted"
                         + (f"; {reasons[0]}" if reasons else ""))
 
 

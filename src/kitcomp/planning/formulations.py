@@ -6,7 +6,10 @@
   plan it, the faithful problem is planned with the time left and its own configuration
   (`fallback`), and the message says why.
 * per kit: a goal of independent kits planned one kit after the other, sub-plans reused by
-  renaming (kitcomp.planning.decompose); when a kit fails, the whole problem is planned.
+  renaming (kitcomp.planning.decompose), used only when the split is sound (no goal condition
+  names a fluent no kit names). The order is per kit on the counted problem, then per kit on
+  the faithful one (each kit's sub-problem narrowed, kitcomp.planning.narrowing), then the
+  whole problem; each step that fails says why in one clause of the message.
 
 Each plan is validated against the faithful problem (kitcomp.planning.flow.validated).
 """

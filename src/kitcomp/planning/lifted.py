@@ -113,11 +113,12 @@ def abstraction(model: Compiled) -> Abstraction:
                    {g.atom.predicate: _unique(f"count-{g.atom.predicate}", taken)
                     for g in problem.goal if isinstance(g, Literal)
                     and g.atom.predicate in local and set(g.atom.args) & set(token_of)})
-    named = _name_variants(found, taken)
+    built = {v: act for v in found
+             if (act := _lifted_action(domain.action(v.action), v, v.action, names, local))}
+    named = _name_variants(list(built), taken)
     actions = [a for a in domain.actions if not any(p.type in members for p in a.parameters)]
-    actions += [lifted for name, v in named.items()
-                if (lifted := _lifted_action(domain.action(v.action), v, name, names, local))]
-    kept = {a.name for a in actions}
+    actions += [replace(built[v], name=name) for name, v in named.items()]
+    named = {name: replace(v, name=name) for name, v in named.items()}
     count_defs = _count_functions(domain, cls, names, local)
     functions = [*domain.functions, *count_defs]
     lifted_domain = replace(
@@ -127,7 +128,7 @@ def abstraction(model: Compiled) -> Abstraction:
     lifted_problem = _lifted_problem(model, groups, token_of, initial, names, local,
                                      {f.name: f.params[1:] for f in count_defs})
     return Abstraction(model, Compiled(lifted_domain, lifted_problem), cls, groups, token_of,
-                       local, {n: v for n, v in named.items() if n in kept})
+                       local, named)
 
 
 def _local_states(atoms: Sequence[Atom] | frozenset[Atom], token_of: dict[str, str],
@@ -149,7 +150,7 @@ def _name_variants(found: Sequence[Variant], taken: set[str]) -> dict[str, Varia
     for action, vs in by_action.items():
         for k, v in enumerate(vs, start=1):
             name = action if len(vs) == 1 else _unique(f"{action}-{k}", taken)
-            named[name] = replace(v, name=name)
+            named[name] = v
     return named
 
 

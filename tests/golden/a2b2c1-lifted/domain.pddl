@@ -67,16 +67,14 @@
   (:functions
     ; Number of parts from the PartsTray that the Kit's design asks for.
     (capacity-kit ?kit - Kit ?partstray - PartsTray)
-    ; For how many of the token's parts found-part holds.
-    (count-found-part ?part - Part ?partstray - PartsTray)
-    ; For how many of the token's parts part-location-kit holds.
+    ; How many of the token's members hold just: found-part, part-location-partstray.
+    (count-found-part-and-part-location-partstray ?part - Part ?partstray1 - PartsTray ?partstray2 - PartsTray)
+    ; How many of the token's members hold just: found-part, part-location-robot, robot-holds-part.
+    (count-found-part-and-part-location-robot-and-robot-holds-part ?part - Part ?partstray - PartsTray ?robot1 - Robot ?robot2 - Robot)
+    ; How many of the token's members hold just: part-location-kit.
     (count-part-location-kit ?part - Part ?kit - Kit)
-    ; For how many of the token's parts part-location-partstray holds.
+    ; How many of the token's members hold just: part-location-partstray.
     (count-part-location-partstray ?part - Part ?partstray - PartsTray)
-    ; For how many of the token's parts part-location-robot holds.
-    (count-part-location-robot ?part - Part ?robot - Robot)
-    ; For how many of the token's parts robot-holds-part holds.
-    (count-robot-holds-part ?robot - Robot ?part - Part)
     ; Number of parts from the PartsTray that are in the Kit.
     (quantity-kit ?kit - Kit ?partstray - PartsTray)
     ; Number of parts in the PartsTray.
@@ -124,7 +122,8 @@
       (>= (count-part-location-partstray ?part ?partstray) 1))
     :effect (and
       (not (part-not-searched))
-      (increase (count-found-part ?part ?partstray) 1)))
+      (increase (count-found-part-and-part-location-partstray ?part ?partstray ?partstray) 1)
+      (decrease (count-part-location-partstray ?part ?partstray) 1)))
 
   ; The Robot puts the Kit it holds into the LargeBoxWithKits.
   (:action put-kit
@@ -161,17 +160,13 @@
       (kit-location-worktable ?kit ?worktable)
       (on-worktable-kit ?worktable ?kit)
       (origin-part ?part ?partstray)
-      (>= (count-found-part ?part ?partstray) 1)
-      (>= (count-part-location-robot ?part ?robot) 1)
-      (>= (count-robot-holds-part ?robot ?part) 1)
+      (>= (count-found-part-and-part-location-robot-and-robot-holds-part ?part ?partstray ?robot ?robot) 1)
       (< (quantity-kit ?kit ?partstray) (capacity-kit ?kit ?partstray)))
     :effect (and
       (part-not-searched)
       (robot-empty ?robot)
-      (decrease (count-found-part ?part ?partstray) 1)
+      (decrease (count-found-part-and-part-location-robot-and-robot-holds-part ?part ?partstray ?robot ?robot) 1)
       (increase (count-part-location-kit ?part ?kit) 1)
-      (decrease (count-part-location-robot ?part ?robot) 1)
-      (decrease (count-robot-holds-part ?robot ?part) 1)
       (increase (quantity-kit ?kit ?partstray) 1)))
 
   ; The Robot leaves its EndEffector in the empty EndEffectorHolder.
@@ -236,12 +231,10 @@
       (partstray-not-empty ?partstray)
       (robot-empty ?robot)
       (robot-with-endeffector ?robot ?endeffector)
-      (>= (count-found-part ?part ?partstray) 1)
-      (>= (count-part-location-partstray ?part ?partstray) 1))
+      (>= (count-found-part-and-part-location-partstray ?part ?partstray ?partstray) 1))
     :effect (and
       (not (robot-empty ?robot))
-      (decrease (count-part-location-partstray ?part ?partstray) 1)
-      (increase (count-part-location-robot ?part ?robot) 1)
-      (increase (count-robot-holds-part ?robot ?part) 1)
+      (decrease (count-found-part-and-part-location-partstray ?part ?partstray ?partstray) 1)
+      (increase (count-found-part-and-part-location-robot-and-robot-holds-part ?part ?partstray ?robot ?robot) 1)
       (decrease (quantity-partstray ?partstray) 1)))
 )
