@@ -78,3 +78,8 @@ def test_nists_cells_plan_compile_to_crcl_and_reach_the_goal_on_the_twin(tmp_pat
     report = json.loads(monitored.stdout)
     assert report["status"] == "goal-reached"
     assert report["goal"] and all(g["holds"] for g in report["goal"])
+    # Every step holds on the twin as planned: CreateKit moves nothing, so the tray still on the
+    # table after it is bookkeeping, not a failed effect that sends the monitor re-planning.
+    failed = [(s["number"], s["action"]) for s in report["steps"]
+              if not (s["pre"]["ok"] and s["post"]["ok"])]
+    assert failed == [] and len(report["plans"]) == 1

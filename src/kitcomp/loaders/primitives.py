@@ -16,7 +16,7 @@ from kitcomp.loaders import vocab as v
 from kitcomp.loaders.graph import Graph, Lit, local_name
 from kitcomp.loaders.sniff import read_text, utf8_text
 from kitcomp.model.primitive import Primitive, PrimitiveKind, PrimitiveParameter, Repertoire
-from kitcomp.model.soap import Domain
+from kitcomp.model.soap import Action, Domain, Literal
 
 #: The file that gives NIST's SOAP its primitives and containers.
 NIST_PRIMITIVES = "nist-kitting.primitives"
@@ -177,5 +177,17 @@ def with_primitives(domain: Domain, graph: Graph, mapping: PrimitiveMap,
         text, line = found
         params = {p.name: p.type for p in action.parameters}
         primitive = resolve(text, repertoire, params, f"{mapping.source}: line {line}")
-        actions.append(replace(action, primitive=primitive))
+        actions.append(replace(action, primitive=primitive,
+                               unobservable=_bookkeeping(action, repertoire.operation(primitive))))
     return replace(domain, actions=tuple(actions))
+
+
+def _bookkeeping(action: Action, operation: str) -> tuple[Literal, ...]:
+    """The literals of `action` no snapshot can show: when its primitive moves nothing (NIST's
+    CreateKit, mapped to `none`), what its effect makes false (the kit tray stops being on the
+    table as a tray when it becomes the kit) still holds in the world, so checks report it
+    instead of evaluating it, as kitcomp's soap:isNotObservable does."""
+    if operation != "none":
+        return action.unobservable
+    cleared = (e for e in action.effect if isinstance(e, Literal) and not e.positive)
+    return tuple(sorted({*action.unobservable, *cleared}))
