@@ -150,3 +150,42 @@ def test_a_run_that_reaches_the_step_limit_stops_and_resumes(tmp_path: Path) -> 
     again = resume_run(model, knowledge, no_planner, snapshots,
                        Store.open(tmp_path / "world.sqlite"), None, max_steps=2)
     assert [r.step for r in again.steps] == list(steps[:4])
+
+
+def test_a_step_that_fails_the_same_way_from_the_same_state_stops_the_run(tmp_path: Path) -> None:
+    """A cell where nothing ever moves (every snapshot is the first): the first step's failure
+    mode's remedy is the step again, which fails the same way; the monitor stops after a few
+    identical failures, saying so, instead of looping to the step limit (10,000 steps)."""
+    from kitcomp import load_cell
+    from kitcomp.execution.monitor import REPEATS, start_run
+    from kitcomp.execution.store import Store
+    from kitcomp.loaders.plan import read_cell_plan
+    from kitcomp.loaders.scene import read_scene
+    from kitcomp.model.scene import Scene
+
+    cell = load_cell(EXAMPLE)
+    model, knowledge = cell.compiled, cell.knowledge
+    first = read_scene(sorted(RUN.glob("0*.json"))[0], knowledge.class_names())
+    steps = read_cell_plan(RUN / "plan.txt", model)
+
+    class Frozen:
+        def first(self, k: int = 0) -> Scene:
+            return first
+
+        def __call__(self, k: int, current: Scene, step: object, state: object) -> Scene:
+            return current
+
+    plans = []
+
+    def same_plan(_: Compiled) -> PlanResult:
+        plans.append(1)
+        return PlanResult("solved", tuple(steps))
+
+    store = Store.create(tmp_path / "world.sqlite")
+    report = start_run(model, knowledge, same_plan, Frozen(), store, steps)
+    assert report.status == "failed"
+    assert "fails again from the same sensed state" in report.message
+    assert steps[0].text() in report.message
+    assert {r.step for r in report.steps} == {steps[0]}
+    assert len(report.steps) == REPEATS + 1 and not plans
+    assert [r.decision for r in report.steps] == ["remedy"] * REPEATS + ["stopped"]

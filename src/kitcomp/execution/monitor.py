@@ -11,6 +11,7 @@ counted). Everything is kept in an SQLite file so that a run can stop and resume
 
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Callable, Sequence
 from dataclasses import replace
 from pathlib import Path
@@ -71,6 +72,9 @@ def _phase(scene: Scene, checks: list[Check]) -> PhaseRecord:
 #: do not converge stop there, and `--resume` goes on from the step reached.
 MAX_STEPS = 10_000
 
+#: How often one step may fail the same way from the same sensed state before the run stops.
+REPEATS = 2
+
 
 class Monitor:
     """Runs a plan against snapshots; see the module docstring."""
@@ -86,6 +90,8 @@ class Monitor:
         self.report = Report()
         self._recovered_here = -1
         self._last: Evaluator | None = None
+        #: How often each step failed from each sensed state (phase, step, atoms, values).
+        self._failures: Counter[tuple[object, ...]] = Counter()
 
     def _check(self, scene: Scene, step: PlanStep, phase: str) -> list[Check]:
         return run_checks(self._evaluator(scene), action_literals(self.knowledge, step, phase),
@@ -181,6 +187,11 @@ class Monitor:
                 self._checkpoint(steps, index, state, scene_index, record)
                 continue
             state = self._observed(self._apply(state, step, failed=True), scene)
+            if self._again(step, "post", state):
+                self.report.stop("failed", f"step {record.number} {step.text()} fails again "
+                                 "from the same sensed state: recovering makes no progress")
+                record.decision, record.message = "stopped", "fails again from the same state"
+                return self._stop(scene, state, scene_index)
             new = self._recover(record, step, post, "post", state, steps, index + 1)
             if new is None:
                 return self._stop(scene, state, scene_index)
@@ -194,6 +205,14 @@ class Monitor:
             self._goal(scene, state)
             return self.report
         return self._finish(scene, state)
+
+    def _again(self, step: PlanStep, phase: str, state: State) -> bool:
+        """Whether `step` failed in `phase` from this very state REPEATS times already: the
+        recoveries bring the cell back to where it was and the same failure follows, a loop
+        that makes no progress (a physical failure may pass on a retry: a few are allowed)."""
+        key = (phase, step.text(), state.atoms, frozenset(state.values.items()))
+        self._failures[key] += 1
+        return self._failures[key] > REPEATS
 
     def _follow(self, steps: list[PlanStep], index: int, scene: Scene, state: State) -> None:
         if isinstance(self.scenes, Following):
