@@ -5,8 +5,9 @@ run (alternating, medians of 3), through kitcomp.planning.plan (load once, then 
 validate; every ENHSP run is a new JVM):
 
 * plain: the shipped kitting domain, the default (counted, per kit);
-* inspection: the same order with inspect-part before put-part (benchmarks/inspection.py), the
-  default; its plan length against the lower bound, the plain plan plus one inspection a part;
+* inspection: the same order planned with the shipped examples/inspection/inspection.owl
+  (inspect-part before put-part; benchmarks/inspection.py), the default; its plan length
+  against the lower bound, the plain plan plus one inspection a part;
 * faithful per kit: the plain order, `formulation="faithful"` (each kit's sub-problem narrowed
   to the parts its goal can use).
 
@@ -41,8 +42,8 @@ def _timed(model: Compiled, formulation: str, timeout: float) -> tuple[float, in
     return time.perf_counter() - started, len(result.steps), result.status
 
 
-def _rows(model: Compiled, parts: int, kits: int, runs: int, timeout: float) -> list[str]:
-    inspected = with_inspection(model)
+def _rows(model: Compiled, inspected: Compiled, parts: int, kits: int, runs: int,
+          timeout: float) -> list[str]:
     cases = {"plain": (model, "lifted"), "inspection": (inspected, "lifted"),
              "faithful per kit (plain)": (model, "faithful")}
     seen: dict[str, list[tuple[float, int, str]]] = {k: [] for k in cases}
@@ -83,7 +84,8 @@ def main(argv: list[str] | None = None) -> None:
             write_cell(spec, cell)
             model = kitcomp.load(cell)
             parts = sum(1 for o in model.problem.objects if o.type == "Part")
-            for row in _rows(model, parts, kits, args.runs, args.timeout):
+            inspected = with_inspection(cell)
+            for row in _rows(model, inspected, parts, kits, args.runs, args.timeout):
                 rows.append(row)
                 print(row, flush=True)
     lines = [
@@ -93,10 +95,10 @@ def main(argv: list[str] | None = None) -> None:
         f"`python -m benchmarks.counting`. Medians of {args.runs} runs, the orders alternating, "
         "each through `kitcomp.planning.plan` on a loaded cell (compile to the counted model, "
         "plan per kit with ENHSP, bind, validate against the per-part problem). *inspection*: "
-        "inspect-part must make `part-inspected ?part` true before put-part "
-        "(benchmarks/inspection.py); its lower bound is the shortest plain plan plus one "
-        "inspection a part. *faithful per kit*: the plain order planned per part, each kit's "
-        "sub-problem narrowed to the parts its goal can use.",
+        "the same order with the shipped examples/inspection/inspection.owl (inspect-part "
+        "must make `part-inspected ?part` true before put-part); its lower bound is the "
+        "shortest plain plan plus one inspection a part. *faithful per kit*: the plain order "
+        "planned per part, each kit's sub-problem narrowed to the parts its goal can use.",
         "",
         *header, *rows, ""]
     write_results(args.out, lines)

@@ -6,6 +6,7 @@ from __future__ import annotations
 import itertools
 import random
 from dataclasses import replace
+from pathlib import Path
 
 import pytest
 from benchmarks.inspection import INSPECT, with_inspection
@@ -28,10 +29,15 @@ def a2b2c1() -> Compiled:
 
 
 @pytest.fixture(scope="module")
-def three(tmp_path_factory: pytest.TempPathFactory) -> Compiled:
+def three_cell(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("cells") / "three"
     write_cell(spec_for(2, 4, 3), out)           # 3 kits of 2 + 2 parts
-    return kitcomp.load(out)
+    return out
+
+
+@pytest.fixture(scope="module")
+def three(three_cell: Path) -> Compiled:
+    return kitcomp.load(three_cell)
 
 
 def _renamed(model: Compiled, old: str, new: str) -> Compiled:
@@ -187,8 +193,8 @@ def test_lifted_plans_of_flagged_domains_bind_and_validate(a2b2c1: Compiled, see
 
 
 @needs_java
-def test_inspection_is_counted_and_binds(three: Compiled) -> None:
-    model = with_inspection(three)
+def test_inspection_is_counted_and_binds(three_cell: Path) -> None:
+    model = with_inspection(three_cell)          # the shipped inspection.owl on a new order
     result = plan(model, formulation="lifted", timeout=60)
     assert result.solved, result.message
     assert result.strategy == "per-kit"
