@@ -25,9 +25,6 @@ KITTING_ACTIONS = {"attach-eff", "remove-eff", "take-kit-tray", "put-kit-tray", 
                    "look-for-part", "take-part", "put-part", "take-kit", "put-kit"}
 TENDING_ACTIONS = {"pick-raw", "load-machine", "start-cycle", "run-cycle", "unload-machine",
                    "drop-in-bin"}
-#: The inspection example plans with the per-part formulation: until counting tracks per-part
-#: flags, the counted model cannot bind a plan that inspects one part and puts another.
-PLAN_OPTIONS = {"inspection": ["--formulation", "faithful"], "machine-tending": []}
 
 
 def test_the_soap_core_holds_no_action() -> None:
@@ -73,7 +70,7 @@ def _run(args: list[str]) -> str:
 
 
 @needs_java
-@pytest.mark.parametrize("name", sorted(PLAN_OPTIONS))
+@pytest.mark.parametrize("name", ["inspection", "machine-tending"])
 def test_a_shipped_example_plans_compiles_simulates_and_is_monitored(
         name: str, tmp_path: Path) -> None:
     cell = tmp_path / name
@@ -82,7 +79,7 @@ def test_a_shipped_example_plans_compiles_simulates_and_is_monitored(
         write_example(name, cell)
         kitcomp.load_cell(cell)
     out = tmp_path / "plan"
-    _run(["plan", str(cell), "-o", str(out), *PLAN_OPTIONS[name]])
+    _run(["plan", str(cell), "-o", str(out)])
     plan = out / "plan.txt"
     steps = plan.read_text(encoding="utf-8")
     new = "inspect-part" if name == "inspection" else "run-cycle"
