@@ -376,8 +376,11 @@ class Kinematics:
             return None
         frame = self._objects.get(order.tray, dest)
         tol = self._base.tolerance
+        # What sits in the kit, not the kit itself: a kit posed on its tray has its origin at
+        # the tray's, the middle slot of an odd grid of slots.
+        body = {held.name, order.kit, order.tray}
         taken = [self._objects[n].point for ref in (order.kit, order.tray)
-                 for n in self._children.get(ref, ()) if n != held.name]
+                 for n in self._children.get(ref, ()) if n not in body]
         for slot in design.slots:
             at = _apply(frame.transform, slot.point)
             if slot.sku == sku and not any(
@@ -387,10 +390,12 @@ class Kinematics:
 
     def _free_place(self, held: SceneObject, dest: SceneObject) -> tuple[float, float]:
         """The centre of the first free place on `dest`'s floor for `held`, row by row (its
-        centre when none is free: on top of what is there)."""
+        centre when none is free: on top of what is there). What already stands in `dest`
+        takes its place; only `dest` itself (and a kit built on it, one box) does not."""
         size = (held.hi[0] - held.lo[0], held.hi[1] - held.lo[1])
         tol = self._base.tolerance
-        body = self._group(dest.name) | self._group(held.name)
+        body = {n for n in self._group(dest.name)
+                if self._same_body(self._objects[n], dest)} | self._group(held.name)
         floor = [o for o in self._objects.values() if o.name not in body
                  and abs(o.lo[2] - dest.lo[2]) <= tol and _overlap(dest.lo, dest.hi, o, 0.0)]
         steps = [max(int((dest.hi[k] - dest.lo[k] - GAP) // (size[k] + GAP)), 0)
