@@ -1,6 +1,7 @@
 """The physics twin on the command line: a monitored run on it (a drop named, a re-plan, the goal
-reached), every plan on disk with the CRCL program the twin ran, a recorded run whose snapshots
-are bound to their steps by their stamps, pictures, and one line when mujoco is missing."""
+reached), every plan on disk with the CRCL program the twin ran, a stopped run resumed on a twin
+rebuilt from its last step, a recorded run whose snapshots are bound to their steps by their
+stamps, pictures, and one line when mujoco is missing."""
 
 from __future__ import annotations
 
@@ -144,6 +145,59 @@ def test_a_recorded_physics_run_stops_waiting_for_the_new_plans_snapshots(
     assert resumed["message"].endswith("of plan 2")
 
 
+@needs_java
+def test_a_stopped_physics_run_resumes_on_a_twin_rebuilt_from_its_last_step(
+        planned: tuple[Path, Path], monkeypatch: pytest.MonkeyPatch) -> None:
+    """A run stopped after 12 steps (the most one run carries out, made 12 here) goes on with
+    --resume on a twin rebuilt from OUT/twin.json: the goal is reached, every step checked out,
+    and plan-1.xml is still the whole program `kitcomp commands` writes."""
+    from kitcomp.execution import monitor
+
+    cell, plan = planned
+    out = cell.parent / "stopped"
+    monkeypatch.setitem(monitor.start_run.__kwdefaults__, "max_steps", 12)
+    done = _kitcomp("monitor", cell, "--twin", "mujoco", "--plan", plan, "-o", out, "--json")
+    report = json.loads(done.stdout)
+    assert (done.exit_code, report["status"], len(report["steps"])) == (1, "failed", 12)
+    kept = json.loads((out / "twin.json").read_text())
+    assert kept["steps"] == 12 and kept["scene"]["stamp"]["step"] == 12
+    first = (out / "plan-1.xml").read_bytes()
+    again = _kitcomp("monitor", cell, "--twin", "mujoco", "--plan", plan, "-o", out, "--resume",
+                     "--json")
+    assert again.exit_code == 0, again.output + again.stderr
+    resumed = json.loads(again.stdout)
+    assert resumed["status"] == "goal-reached" and _modes(resumed) == []
+    assert len(resumed["steps"]) == len(plan.read_text().splitlines())
+    assert len(resumed["plans"]) == 1
+    assert all(s["post"]["scene"] == "(physics twin)" for s in resumed["steps"])
+    assert json.loads((out / "twin.json").read_text())["steps"] == len(resumed["steps"])
+    assert (out / "plan-1.xml").read_bytes() == first
+
+
+@needs_java
+def test_a_resume_is_refused_in_one_line_when_the_kept_twin_is_not_the_stored_runs(
+        planned: tuple[Path, Path], monkeypatch: pytest.MonkeyPatch) -> None:
+    from kitcomp.execution import monitor
+
+    cell, plan = planned
+    out = cell.parent / "mismatch"
+    monkeypatch.setitem(monitor.start_run.__kwdefaults__, "max_steps", 3)
+    done = _kitcomp("monitor", cell, "--twin", "mujoco", "--plan", plan, "-o", out)
+    assert done.exit_code == 1, done.output + done.stderr
+    kept = json.loads((out / "twin.json").read_text())
+    for doc, words in (({**kept, "steps": 2}, "after 2 steps (step 3 of plan sha256:"),
+                       ({**kept, "steps": "3"}, "not a count of steps"),
+                       (None, "no physics twin kept beside the stored run")):
+        (out / "twin.json").unlink(missing_ok=True)
+        if doc is not None:
+            (out / "twin.json").write_text(json.dumps(doc))
+        again = _kitcomp("monitor", cell, "--twin", "mujoco", "--plan", plan, "-o", out,
+                         "--resume")
+        lines = again.stderr.strip().splitlines()
+        assert again.exit_code == 2 and len(lines) == 1 and words in lines[0], again.stderr
+        assert "twin.json" in lines[0] and "--restart starts over" in lines[0]
+
+
 def test_without_mujoco_the_physics_twin_is_one_line_and_exit_2(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     from .conftest import EXAMPLE
@@ -168,7 +222,8 @@ def test_twin_options_that_do_not_go_together_are_refused(tmp_path: Path) -> Non
             (("--twin", "--fail", "9:drop"), "goes with the physics twin"),
             (("--twin", "mujoco", "--fail", "9:wobble"), "unknown fault"),
             (("--twin", "mujoco", "--fail", "x:drop"), "STEP:KIND"),
-            (("--twin", "mujoco", "--resume"), "not kept between runs")):
+            (("--twin", "mujoco", "--resume"), "no run to resume"),
+            (("--twin", "mujoco", "--resume", "--fail", "9:drop"), "--fail goes with a new run")):
         done = _kitcomp("monitor", EXAMPLE, *args, "-o", tmp_path / "m")
         assert done.exit_code == 2 and words in done.stderr, (args, done.stderr)
     assert not (tmp_path / "m").exists()

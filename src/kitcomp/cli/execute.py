@@ -37,6 +37,7 @@ from kitcomp.cli.twins import (
     plan_files,
     simulate_physics,
     stale_plan_file,
+    twin_files,
 )
 from kitcomp.errors import KitcompError, LoadError
 
@@ -277,22 +278,25 @@ def monitor_command(paths: tuple[Path, ...], init: Path | None, goal: Path | Non
     if fail is not None and twin != "mujoco":
         raise KitcompError("--fail in a monitored run goes with the physics twin: give "
                            "--twin mujoco (or record a failing run with simulate --fail)")
-    if twin == "mujoco" and resume and not restart:
-        raise KitcompError("--resume goes with --scenes or the kinematic twin: the physics "
-                           "twin's cell is not kept between runs (--restart starts over)")
+    if fail is not None and resume and not restart:
+        raise KitcompError("--fail goes with a new run: a resumed run on the physics twin runs "
+                           "without faults (--restart starts over)")
     files = _snapshot_files(scenes_dir) if scenes_dir is not None else []
     refuse_overwrite(in_folder(out, *MONITOR_FILES), paths, init, goal, scene, plan_file, files)
     cell = command_cell(paths, init, goal, scene, trust)
     model, knowledge = cell.compiled, cell.knowledge
     faults = parse_fail(fail, twin or "")
-    physics = physics_scenes(cell, faults, pose_noise or 0.0) if twin == "mujoco" else None
-    scenes = Programs(cell, physics or _scenes(cell, files, simulate))
+    stored = Store.open(out / "world.sqlite") if resume and not restart else None
+    physics = physics_scenes(cell, faults, pose_noise or 0.0, out, stored) \
+        if twin == "mujoco" else None
+    scenes = Programs(cell, physics or _scenes(cell, files, simulate),
+                      len(stored.last().plans) if stored is not None and physics else 0)
     classes = knowledge.class_names()
     planner = planner_for("enhsp", None, timeout, again=True)  # re-plans start no process
     with progress_shown() as progress:
-        if resume and not restart:
+        if stored is not None:
             given = load_plan(plan_file, model, planner) if plan_file is not None else None
-            store = Store.open(out / "world.sqlite")
+            store = stored
             report = resume_run(model, knowledge, planner, scenes, store, given,
                                 str(plan_file), progress)
         else:
@@ -308,8 +312,8 @@ def monitor_command(paths: tuple[Path, ...], init: Path | None, goal: Path | Non
     page = report_html(report, f"kitcomp monitor: {name}", picture)
     write_texts(out, {"report.json": json.dumps(report.to_json(), indent=2) + "\n",
                       "report.txt": table, "report.html": page,
-                      **plan_files(report, scenes.programs)},
-                stale=stale_plan_file(len(report.plans)))
+                      **plan_files(report, scenes.programs), **twin_files(physics)},
+                stale=stale_plan_file(len(report.plans), physics is not None))
     if as_json:
         echo_json(report.to_json())
     elif not quiet():  # -q: the table is in report.txt

@@ -3,6 +3,7 @@ plan of a monitored run with its CRCL program, 3-D pictures of failed steps, `ki
 
 from __future__ import annotations
 
+import json
 import re
 from collections.abc import Iterator, Sequence
 from pathlib import Path
@@ -29,6 +30,7 @@ if TYPE_CHECKING:
     from kitcomp.execution.physics import Fault
     from kitcomp.execution.physics.source import CommandsFor, PhysicsScenes, Ran
     from kitcomp.execution.records import Report, StepRecord
+    from kitcomp.execution.store import Store
     from kitcomp.model.cell import Cell
     from kitcomp.model.commands import Command
     from kitcomp.model.plan import PlanStep
@@ -37,6 +39,9 @@ if TYPE_CHECKING:
 
 #: The twins `--twin NAME` chooses: `--twin` alone is the kinematic one.
 TWINS = ("kinematic", "mujoco")
+#: A monitored run's physics twin as its last step left it (OUT/twin.json): where --resume
+#: rebuilds the twin from.
+TWIN_FILE = "twin.json"
 
 
 def parse_fail(fail: str | None, twin: str) -> dict[int, Fault | str]:
@@ -72,8 +77,10 @@ def commands_for(cell: Cell) -> CommandsFor:
     return make
 
 
-def physics_scenes(cell: Cell, faults: dict[int, Any], pose_noise: float) -> PhysicsScenes:
-    """The physics twin of `cell` (from its own geometry) as the monitor's scenes."""
+def physics_scenes(cell: Cell, faults: dict[int, Any], pose_noise: float, out: Path,
+                   resumed: Store | None = None) -> PhysicsScenes:
+    """The physics twin of `cell` as the monitor's scenes: from the cell's own geometry, or
+    (`resumed`: the stored run) from the twin kept in OUT/twin.json (`twin_files`)."""
     from kitcomp.execution.physics import PhysicsTwin
     from kitcomp.execution.physics.engine import load_mujoco
     from kitcomp.execution.physics.source import PhysicsScenes
@@ -81,7 +88,63 @@ def physics_scenes(cell: Cell, faults: dict[int, Any], pose_noise: float) -> Phy
 
     load_mujoco("the physics twin (--twin mujoco)")  # one line, before anything is planned
     twin = PhysicsTwin(cell.knowledge, pose_noise=pose_noise)
-    return PhysicsScenes(twin, start_scene(cell), commands_for(cell), faults)
+    if resumed is None:
+        return PhysicsScenes(twin, start_scene(cell), commands_for(cell), faults)
+    start, steps = _kept_twin(cell, out / TWIN_FILE, resumed)
+    return PhysicsScenes(twin, start, commands_for(cell), resumed=steps)
+
+
+def twin_files(source: PhysicsScenes | None) -> dict[str, str]:
+    """OUT/twin.json, the physics twin's cell where the run stands and the steps carried out
+    (written with the report: a run killed before it cannot be resumed on the physics twin)."""
+    from kitcomp.execution.physics import scene_document
+
+    kept = source.kept() if source is not None else None
+    if kept is None:
+        return {}
+    doc = {"steps": kept[1], "scene": scene_document(kept[0], "the physics twin's cell")}
+    return {TWIN_FILE: json.dumps(doc, indent=1) + "\n"}
+
+
+def _kept_twin(cell: Cell, path: Path, store: Store) -> tuple[Scene, int]:
+    """The twin's cell kept in `path` and the steps carried out before it, checked to be where
+    the stored run stands (the same count of steps carried out, the next step's plan and step)."""
+    from kitcomp.errors import LoadError
+    from kitcomp.loaders.scene.json import scene_from_doc
+    from kitcomp.loaders.sniff import read_text
+    from kitcomp.model.scene import plan_id
+
+    saved = store.last()
+    if saved.scene < 0:  # the run is over: resume_run says so
+        from kitcomp.execution.twin import start_scene
+
+        return start_scene(cell), 0
+    if not path.is_file():
+        raise LoadError("no physics twin kept beside the stored run (the run was not on the "
+                        "physics twin, or was killed before it wrote its report): --restart "
+                        "starts over", str(path))
+    try:
+        doc = json.loads(read_text(path))
+        steps, scene_doc = doc["steps"], doc["scene"]
+        if not isinstance(steps, int) or isinstance(steps, bool) or steps < 0:
+            raise ValueError(f"'steps' is {steps!r}, not a count of steps")
+    except (ValueError, TypeError, KeyError, RecursionError) as e:
+        raise LoadError(f"not a kept physics twin ({e}); --restart starts over",
+                        str(path)) from None
+    scene = scene_from_doc(scene_doc, str(path), path.parent, cell.knowledge.class_names())
+    carried = sum(r.post is not None for r in store.records())
+    at = (plan_id([s.text() for s in saved.plan]), saved.index)
+    stamp = (scene.stamp.plan, scene.stamp.step) if scene.stamp is not None else None
+    if steps != carried or (saved.plan and stamp != at):
+        raise LoadError(f"the kept physics twin is the cell after {steps} steps "
+                        f"({_stamp_text(stamp)}), the stored run stands after {carried} "
+                        f"({_stamp_text(at)}): they are not one run's; --restart starts over",
+                        str(path))
+    return scene, steps
+
+
+def _stamp_text(stamp: tuple[str, int] | None) -> str:
+    return "unstamped" if stamp is None else f"step {stamp[1]} of plan {stamp[0]}"
 
 
 class Programs:
@@ -89,9 +152,11 @@ class Programs:
     as `kitcomp commands` makes it (a re-plan's from the scene it starts on, the robot
     carrying what the symbolic state says)."""
 
-    def __init__(self, cell: Cell, inner: Scenes) -> None:
+    def __init__(self, cell: Cell, inner: Scenes, kept: int = 0) -> None:
         self.cell, self.inner = cell, inner
         self.programs: dict[int, list[Command] | str] = {}
+        #: Plans whose programs are on disk already (a resumed run's earlier plans).
+        self.kept = kept
 
     def first(self, k: int = 0) -> Scene:
         return self.inner.first(k)
@@ -105,7 +170,7 @@ class Programs:
 
         if isinstance(self.inner, Following):
             self.inner.follow(number, steps, index, scene, state)
-        if number not in self.programs:
+        if number not in self.programs and number > self.kept:
             self.programs[number] = self._program(number, steps[index:], scene, state)
 
     def _program(self, number: int, steps: Sequence[PlanStep], scene: Scene,
@@ -146,9 +211,12 @@ def plan_files(report: Report, programs: dict[int, list[Command] | str]) -> dict
     return texts
 
 
-def stale_plan_file(plans: int) -> Any:
-    """Whether a file of OUT is a plan file of an earlier, longer run (plan-N with N > plans)."""
+def stale_plan_file(plans: int, physics: bool = False) -> Any:
+    """Whether a file of OUT is a plan file of an earlier, longer run (plan-N with N > plans),
+    or (not `physics`) the physics twin an earlier run kept."""
     def stale(name: str) -> bool:
+        if name == TWIN_FILE:
+            return not physics
         return _is_plan_file(name) and int(name[5:].split(".")[0]) > plans
     return stale
 
@@ -188,13 +256,14 @@ def _ran_of(record: StepRecord, source: PhysicsScenes, report: Report) -> Ran | 
     """What the twin did for `record`: steps that were carried out are the twin's runs in
     order; one refused before it ran is drawn on the scene before (the last run's after)."""
     carried = [r for r in report.steps if r.post is not None]
+    before = source.resumed or 0  # steps a resumed run carried out on an earlier twin
     if record.post is not None:
-        i = carried.index(record)
-        return source.ran[i] if i < len(source.ran) else None
-    earlier = [r for r in carried if r.number < record.number]
-    if not earlier or len(earlier) > len(source.ran):
+        i = carried.index(record) - before
+        return source.ran[i] if 0 <= i < len(source.ran) else None
+    earlier = len([r for r in carried if r.number < record.number]) - before
+    if earlier <= 0 or earlier > len(source.ran):
         return None
-    last = source.ran[len(earlier) - 1]
+    last = source.ran[earlier - 1]
     from dataclasses import replace
 
     return replace(last, before=last.after)

@@ -6,6 +6,12 @@ sensed scene, with the tool worn and the object held, for a remedy or a re-plan)
 monitor reaches is that program's step, carried out on the twin; the snapshot after it is
 stamped with the plan and the step. A fault given for a step of the first plan happens there;
 after a remedy or a re-plan the twin runs without faults.
+
+A resumed run (`resumed`: the steps carried out before) rebuilds the twin from the cell as it
+was after the last of them (`kept`: the cell without sensor noise, stamped with where the run
+stands): poses, what is held and worn; velocities, contact forces and the sleep of
+bodies at rest are not kept (the cell was at rest), nor the sensor noise's draws. Its programs
+are made from that scene, and it runs without faults.
 """
 
 from __future__ import annotations
@@ -57,28 +63,37 @@ class PhysicsScenes:
     """The monitor's scenes from a physics twin (see the module docstring)."""
 
     def __init__(self, twin: Twin, start: Scene, commands: CommandsFor,
-                 faults: Mapping[int, Fault] | None = None) -> None:
+                 faults: Mapping[int, Fault] | None = None, *,
+                 resumed: int | None = None) -> None:
         self.twin, self.start, self.commands = twin, start, commands
-        self.faults = dict(faults or {})
+        #: Steps carried out before this run went on from `start` (None: a new run).
+        self.resumed = resumed
+        self._stamp: Stamp | None = None
+        self.faults = dict(faults or {}) if resumed is None else {}
         self.programs: list[Program] = []
         self.ran: list[Ran] = []
         self._steps: list[ProgramStep] = []
         self._at, self._index, self._plan, self._number = 0, 0, "", 0
 
     def first(self, k: int = 0) -> Scene:
-        """The twin built from the start scene, at rest (only a new run: the twin's cell is
-        not kept between runs)."""
-        if k:
-            raise KitcompError("the physics twin's cell is not kept between runs, so a run on "
-                               "it cannot be resumed: run it again without --resume")
+        """The twin built from the start scene, at rest (`k` > 0, the scenes a resumed run has
+        had: only when this is a resumed run's start)."""
+        if k and self.resumed is None:
+            raise KitcompError("the physics twin was not built from a resumed run's cell, so it "
+                               "cannot go on with one: run it again without --resume")
         return self.twin.reset(self.start)
+
+    @property
+    def carried(self) -> int:
+        """The steps the run has carried out on the twin, those before a resume included."""
+        return (self.resumed or 0) + len(self.ran)
 
     def follow(self, number: int, steps: Sequence[PlanStep], index: int, scene: Scene,
                state: State) -> None:
         """Make the program of `steps` from `index`, from the scene the twin is in now."""
         rest = list(steps[index:])
-        commands = self.commands(rest, None if not self.programs else scene, self.twin.tool,
-                                 self.twin.held)
+        fresh = not self.programs and self.resumed is None  # from the cell's own geometry
+        commands = self.commands(rest, None if fresh else scene, self.twin.tool, self.twin.held)
         program = program_steps(commands)
         check_program(program, rest, f"the program of plan {number}")
         self.twin.run(program[0].commands)
@@ -87,6 +102,7 @@ class PhysicsScenes:
         self._plan, self._number = plan_id([s.text() for s in steps]), number
         if len(self.programs) > 1:
             self.faults = {}  # a fault is the first plan's, as the user gave it
+        self._stamp = Stamp(self._plan, index)
 
     def __call__(self, k: int, current: Scene, step: PlanStep, state: State) -> Scene:
         if self._at >= len(self._steps) or self._steps[self._at].text != step.text():
@@ -100,7 +116,16 @@ class PhysicsScenes:
         self.ran.append(Ran(self._number, number, step.text(), fault, log, current, after,
                             *carried))
         self._at += 1
+        self._stamp = after.stamp
         return after
+
+    def kept(self) -> tuple[Scene, int] | None:
+        """The twin's cell now, without sensor noise, stamped with the step it follows (the
+        plan and step where the run stands), and the steps carried out; None before the first
+        program."""
+        if self._stamp is None:
+            return None
+        return self.twin.snapshot(self._stamp, noise=False), self.carried
 
     def program_of(self, number: int) -> Program | None:
         """The first program plan `number` was given (its whole program, for the first plan)."""
