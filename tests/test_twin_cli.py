@@ -172,6 +172,10 @@ def test_a_stopped_physics_run_resumes_on_a_twin_rebuilt_from_its_last_step(
     assert all(s["post"]["scene"] == "(physics twin)" for s in resumed["steps"])
     assert json.loads((out / "twin.json").read_text())["steps"] == len(resumed["steps"])
     assert (out / "plan-1.xml").read_bytes() == first
+    # a run on the kinematic twin in the same folder leaves no physics twin behind
+    monkeypatch.undo()
+    done = _kitcomp("monitor", cell, "--twin", "--plan", plan, "-o", out, "-q")
+    assert done.exit_code == 0 and not (out / "twin.json").exists(), done.stderr
 
 
 @needs_java
