@@ -1,5 +1,5 @@
-"""NIST's GearBox workstation (millimetres, SKUs with a box and an STL mesh whose files are not
-there: the boxes are used, with a warning) as the init of a plan with NIST's SOAP, and a goal of
+"""NIST's GearBox workstation (millimetres, SKUs with a box and an STL mesh; where the mesh
+files are not there the boxes are used, with a warning) as the init of a plan with NIST's SOAP, and a goal of
 kitcomp's in NIST's form: the workstation XML files, and their OWL twins written by `kitcomp
 convert`, plan alike, compile to a valid CRCL program and reach the goal on the twin."""
 
@@ -20,13 +20,41 @@ NIST = ROOT / "tests" / "data" / "nist"
 GOAL = ROOT / "tests" / "data" / "gearbox" / "kittingInstancesGoalGearBox.xml"
 SOAP = NIST / "soapInstances.owl"
 CRCL_SCHEMA = ROOT / "schemas" / "crcl" / "CRCLProgramInstance.xsd"
+
+
+def _write_meshes(init: Path) -> int:
+    """An STL file (millimetres, as the workstation) for every SKU's ExternalShape of `init`,
+    the solid its InternalShape describes; how many were written."""
+    import trimesh
+    from lxml import etree
+
+    written = 0
+    for sku in etree.parse(str(init)).iter("Sku"):
+        external, internal = sku.find("ExternalShape"), sku.find("InternalShape")
+        if external is None or internal is None:
+            continue
+        size = {e.tag: float(e.text or 0) for e in internal
+                if e.tag in ("Length", "Width", "Height", "Diameter")}
+        mesh = (trimesh.creation.cylinder(radius=size["Diameter"] / 2, height=size["Height"])
+                if "Diameter" in size else
+                trimesh.creation.box(extents=(size["Length"], size["Width"], size["Height"])))
+        mesh.apply_translation((0, 0, size["Height"] / 2))
+        target = init.parent / str(external.findtext("ModelFileName"))
+        target.parent.mkdir(exist_ok=True)
+        mesh.export(str(target))
+        written += 1
+    return written
+
+
 def _cell(tmp: Path, form: str) -> tuple[Path, Path]:
     if form == "init1":
         return NIST / "kittingInstancesInit1.owl", NIST / "kittingInstancesGoal1.owl"
     for f in (NIST / "kittingInstancesInitGearBox.xml", NIST / "kittingWorkstation.xsd", GOAL):
         shutil.copy(f, tmp / f.name)
     init, goal = tmp / "kittingInstancesInitGearBox.xml", tmp / GOAL.name
-    if form == "xml":
+    if form == "xml-meshes":
+        assert _write_meshes(init) == 5  # two of GearBox's seven ExternalShapes are commented out
+    if form in ("xml", "xml-meshes"):
         return init, goal
     owl = []
     for xml in (init, goal):
@@ -51,19 +79,23 @@ def test_the_goal_file_is_a_workstation_whose_kit_holds_its_designs_parts(tmp_pa
 
 @needs_java
 @pytest.mark.slow
-@pytest.mark.parametrize(("form", "slots"), [("xml", 11), ("owl", 11), ("init1", 4)])
+@pytest.mark.parametrize(("form", "slots"), [("xml", 11), ("xml-meshes", 11), ("owl", 11),
+                                             ("init1", 4)])
 def test_nists_cells_plan_compile_to_crcl_and_reach_the_goal_on_the_twin(tmp_path: Path,
                                                                          form: str,
                                                                          slots: int) -> None:
-    """GearBox in XML and in OWL, and NIST's Init1/Goal1."""
+    """GearBox in XML and in OWL, with its mesh files there (solids in millimetres, scaled) and
+    not (the boxes), and NIST's Init1/Goal1."""
     init, goal = _cell(tmp_path, form)
     cell = [str(SOAP), "--init", str(init), "--goal", str(goal)]
     runner = CliRunner()
     out = tmp_path / "p"
     planned = runner.invoke(main, ["plan", *cell, "-o", str(out)])
     assert planned.exit_code == 0, planned.stderr
-    if form != "init1":
+    if form in ("xml", "owl"):
         assert "not found; its InternalShape is used" in planned.stderr
+    elif form == "xml-meshes":
+        assert "mesh file" not in planned.stderr
     steps = (out / "plan.txt").read_text().splitlines()
     placed = [s for s in steps if "(place-part " in s]
     assert len(placed) == slots  # one part per slot of the kit design
