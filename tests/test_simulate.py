@@ -16,6 +16,7 @@ from kitcomp.model.cell import Cell
 from kitcomp.model.knowledge import Knowledge
 from kitcomp.perception.checks import action_literals, run_checks
 from kitcomp.perception.evaluate import Evaluator
+from kitcomp.tools.generate import spec_for, write_cell
 
 from .conftest import EXAMPLE, needs_java
 
@@ -107,9 +108,11 @@ def test_a_planner_time_out_in_simulate_exits_4_and_writes_nothing(tmp_path: Pat
     from kitcomp.cli import main
 
     out = tmp_path / "out"
-    result = CliRunner().invoke(main, ["simulate", str(EXAMPLE), "--scene",
-                                       str(EXAMPLE / "scenes" / "00-initial.json"),
-                                       "--timeout", "0.01", "-o", str(out)])
+    # a 54-part order: no planner, however warm its process, plans it within 0.01 s
+    order = tmp_path / "order"
+    write_cell(spec_for(3, 6, 3), order)
+    result = CliRunner().invoke(main, ["simulate", str(order), "--timeout", "0.01",
+                                       "-o", str(out)])
     assert result.exit_code == 4, result.stderr
     assert result.stderr.startswith("kitcomp: the planner timed out: no plan within 0.01 s")
     assert not out.exists()

@@ -52,6 +52,12 @@ def monitored(planned: tuple[Path, Path]) -> tuple[Path, Result]:
                          "-o", out, "--json")
 
 
+def plan_step(monitored: tuple[Path, Result], n: int) -> str:
+    """Step `n` of the first plan of the monitored run, as plan-1.txt has it."""
+    line = (monitored[0] / "plan-1.txt").read_text().splitlines()[n - 1]
+    return line.split(" ", 1)[1]
+
+
 def _modes(report: dict[str, object]) -> list[str]:
     steps = report["steps"]
     assert isinstance(steps, list)
@@ -66,7 +72,9 @@ def test_a_drop_on_the_physics_twin_is_named_re_planned_and_the_goal_reached(
     report = json.loads((out / "report.json").read_text())
     assert report["status"] == "goal-reached" and all(g["holds"] for g in report["goal"])
     step9 = report["steps"][8]
-    assert step9["action"] == "put-part" and step9["args"][1] == "part_b_1"
+    planned_9 = plan_step(monitored, 9)
+    assert step9["action"] == "put-part" and planned_9.startswith("(put-part ")
+    assert planned_9.split()[2] == step9["args"][1]
     assert [m["name"] for m in step9["failure_modes"]] == ["part-dropped"]
     assert step9["decision"] == "re-planned"
     assert set(_modes(report)) == {"part-dropped"}
@@ -127,7 +135,8 @@ def test_a_recorded_physics_run_stops_waiting_for_the_new_plans_snapshots(
     assert [s["step"] for s in stamps] == list(range(26))
     assert len({s["plan"] for s in stamps}) == 1
     # stamped snapshots are found by their stamps, not by their order among the files
-    (run / "005-attach-eff.json").rename(run / "zz-after-5.json")
+    fifth = next(run.glob("005-*.json"))
+    fifth.rename(run / "zz-after-5.json")
     done = _kitcomp("monitor", cell, "--scenes", run, "--plan", plan, "-o", out, "--json")
     assert done.exit_code == 1, done.output + done.stderr
     report = json.loads(done.stdout)
