@@ -89,12 +89,15 @@ def test_per_kit_plans_two_sub_problems_and_reuses_the_third(three: Compiled) ->
 
 
 @needs_java
-def test_a_sub_plan_is_simulated_before_it_is_reused(three: Compiled) -> None:
-    """Faithful parts are not renamed: kit 2's sub-plan, renamed for kit 3, takes parts that are
-    already in kit 2, so its simulation fails and kit 3 is planned."""
+def test_a_faithful_sub_plan_is_reused_with_the_parts_still_in_the_trays(three: Compiled) -> None:
+    """Kit 2's sub-plan renamed for kit 3 would take parts already in kit 2 (its simulation
+    fails); with the next parts of each tray put in for them it reaches kit 3's sub-goal, so
+    kit 3 is not planned, and every part goes into one kit only."""
     result = plan(three, strategy="per-kit", formulation="faithful")
-    assert result.solved, result.message
-    assert "3 Kit sub-problems, 3 planned, 0 reused" in result.message
+    assert result.solved, result.message   # validated against the faithful problem
+    assert "3 Kit sub-problems, 2 planned, 1 reused" in result.message
+    put = [s.args[1] for s in result.steps if s.action == "put-part"]
+    assert len(put) == len(set(put)) == 9   # 3 kits of 3 parts
 
 
 @needs_java

@@ -20,8 +20,11 @@ renaming: the key object and the objects tied to it only are renamed to placehol
 shape is the renamed facts and values of those objects, the facts of the shared objects and the
 renamed sub-goal (shared numeric values, such as how many parts a tray still holds, are not part
 of the shape). A sub-plan found for one shape is renamed for the next group of that shape and
-simulated on that group's sub-problem before it is used; if it does not reach the sub-goal there,
-the sub-problem is planned.
+simulated on that group's sub-problem before it is used. Failing that, the previous group's
+sub-plan is tried with the interchangeable objects it used replaced by ones still untouched
+(kitcomp.planning.narrowing.Substitutes: the faithful problem's next kit takes the next parts of
+each tray), simulated the same way; if neither reaches the sub-goal there, the sub-problem is
+planned.
 
 The state is kept in buckets, one per set of key objects a fact may be seen by, so a group's
 view of the state is built and written back in time proportional to its own size, and a group
@@ -51,6 +54,7 @@ from kitcomp.model.kitting import natural_key
 from kitcomp.model.numbers import Number
 from kitcomp.model.semantics import Followed, Semantics, follow, ground_atom, ground_condition
 from kitcomp.model.state import State
+from kitcomp.planning.narrowing import Substitutes
 from kitcomp.progress import Progress, silent
 
 #: Plans a sub-problem: status, steps (ontology names), message.
@@ -282,6 +286,8 @@ def plan_per_kit(model: Compiled, split: Split, solve: Solver,
     buckets = _Buckets(model.problem, scopes)
     semantics = Semantics.of(model)
     cache: dict[tuple[object, ...], tuple[PlanStep, ...]] = {}
+    substitutes = Substitutes(model)
+    previous: tuple[PlanStep, ...] = ()   # the last sub-plan, its key's objects as placeholders
     steps: list[PlanStep] = []
     planned = reused = 0
     total = len(split.groups)
@@ -289,10 +295,13 @@ def plan_per_kit(model: Compiled, split: Split, solve: Solver,
         progress(f"planning {key}", i - 1, total)  # the kit's name: "planning kit_3 (2/20)"
         view = buckets.view(key)
         own = _own(key, scopes, model)
+        mine = _Renaming({p: n for n, p in own.items()})
         shape = _shape(view, own, goal, scopes)
         cached = cache.get(shape)
-        trial = _trial(model, view, None if cached is None else _renamed(
-            cached, _Renaming({p: n for n, p in own.items()})), goal, semantics)
+        trial = _trial(model, view, None if cached is None else _renamed(cached, mine),
+                       goal, semantics)
+        if trial is None and previous and (last := _renamed(previous, mine)) is not None:
+            trial = _trial(model, view, substitutes(last, view.atoms), goal, semantics)
         if trial is not None:
             reused += 1
         else:
@@ -309,6 +318,7 @@ def plan_per_kit(model: Compiled, split: Split, solve: Solver,
             cache[shape] = tuple(PlanStep(s.action, _rename_args(s.args, own))
                                  for s in trial[0])
         sub_steps, followed = trial
+        previous = tuple(PlanStep(s.action, _rename_args(s.args, own)) for s in sub_steps)
         buckets.put_back(key, followed.state)
         steps.extend(sub_steps)
     progress(f"planned {total} sub-problems, one per {split.key_type}", total, total)

@@ -13,11 +13,12 @@ plan, the caller plans the sub-problem whole.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Sequence
 from dataclasses import replace
 from fractions import Fraction
 
 from kitcomp.errors import PlanningError
-from kitcomp.model import Comparison, Compiled, FunctionTerm, Literal
+from kitcomp.model import Atom, Comparison, Compiled, FunctionTerm, Literal, PlanStep
 from kitcomp.model.numbers import Number
 from kitcomp.planning.counting import below, groups_of, member_class
 
@@ -64,3 +65,58 @@ def _gap(c: Comparison, values: dict[FunctionTerm, Number]) -> int:
     if left is None or right is None:
         return 0
     return math.ceil(abs(Fraction(left) - Fraction(right)))
+
+
+class Substitutes:
+    """Interchangeable objects put in for those a sub-plan used: the next kit of a design can
+    take the previous kit's sub-plan with the parts still in the trays in place of the parts
+    the previous kit took (each group of interchangeable objects, kitcomp.planning.counting,
+    in its natural order). The caller simulates the result before it uses it; a substitution
+    is a guess that the simulation confirms or refuses, never an assumption."""
+
+    def __init__(self, model: Compiled) -> None:
+        try:
+            cls = member_class(model)
+        except PlanningError:
+            self.group_of: dict[str, str] = {}
+            return
+        problem = model.problem
+        groups = groups_of(problem, below(model.domain, cls))
+        self.group_of = {m: token for token, ms in groups.items() for m in ms}
+        self.members = groups
+        self.initial = _facts(problem.init, self.group_of)
+
+    def __call__(self, steps: Sequence[PlanStep], atoms: Iterable[Atom]
+                 ) -> tuple[PlanStep, ...] | None:
+        """`steps` with the members they name replaced by members of the same groups whose
+        facts in `atoms` are still their initial ones (None: not enough of them, or nothing to
+        replace)."""
+        if not self.group_of:
+            return None
+        used: dict[str, list[str]] = {}
+        for s in steps:
+            for a in s.args:
+                token = self.group_of.get(a)
+                if token is not None and a not in used.setdefault(token, []):
+                    used[token].append(a)
+        now = _facts(atoms, self.group_of)
+        swap: dict[str, str] = {}
+        for token, taken in used.items():
+            fresh = [m for m in self.members[token] if now.get(m) == self.initial.get(m)]
+            if len(fresh) < len(taken):
+                return None
+            swap.update(zip(taken, fresh, strict=False))
+        if all(k == v for k, v in swap.items()):
+            return None
+        return tuple(PlanStep(s.action, tuple(swap.get(a, a) for a in s.args)) for s in steps)
+
+
+def _facts(atoms: Iterable[Atom], group_of: dict[str, str]) -> dict[str, frozenset[object]]:
+    """Each member's facts, the member written as "?"."""
+    found: dict[str, set[object]] = {}
+    for atom in atoms:
+        for a in atom.args:
+            if a in group_of:
+                found.setdefault(a, set()).add(
+                    (atom.predicate, tuple("?" if b == a else b for b in atom.args)))
+    return {m: frozenset(f) for m, f in found.items()}
