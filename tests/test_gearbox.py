@@ -1,7 +1,8 @@
 """NIST's GearBox workstation (millimetres, SKUs with a box and an STL mesh; where the mesh
-files are not there the boxes are used, with a warning) as the init of a plan with NIST's SOAP, and a goal of
-kitcomp's in NIST's form: the workstation XML files, and their OWL twins written by `kitcomp
-convert`, plan alike, compile to a valid CRCL program and reach the goal on the twin."""
+files are not there the boxes are used, with a warning) as the init of a plan with NIST's
+SOAP, and a goal of kitcomp's in NIST's form: the workstation XML files, and their OWL twins
+written by `kitcomp convert`, plan alike, compile to a valid CRCL program and reach the goal on
+the twin."""
 
 from __future__ import annotations
 
