@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Protocol, runtime_checkable
 
 from kitcomp.errors import KitcompError
+from kitcomp.execution.checkpoints import CheckpointText
 from kitcomp.execution.fmea import diagnose
 from kitcomp.execution.records import SNAPSHOT, TWIN, PhaseRecord, Report, StepRecord
 from kitcomp.execution.store import Checkpoint, Store
@@ -86,6 +87,7 @@ class Monitor:
         self.report = Report()
         self._recovered_here = -1
         self._last: Evaluator | None = None
+        self._texts = CheckpointText()
 
     def _check(self, scene: Scene, step: PlanStep, phase: str) -> list[Check]:
         return run_checks(self._evaluator(scene), action_literals(self.knowledge, step, phase),
@@ -127,10 +129,9 @@ class Monitor:
 
     def _checkpoint(self, plan: list[PlanStep], index: int, state: State, scene_index: int,
                     record: StepRecord | None) -> None:
-        self.store.save(record, {"plan": [s.to_json() for s in plan], "index": index,
-                                 "scene": scene_index, "state": state.to_json(),
-                                 "status": self.report.status, "message": self.report.message,
-                                 "plans": self.report.plans})
+        self.store.save(record, self._texts.text(plan, index, scene_index, state,
+                                                 self.report.status, self.report.message,
+                                                 self.report.plans))
 
     def run(self, plan: Sequence[PlanStep], scene: Scene, state: State,
             index: int = 0, scene_index: int = 0) -> Report:

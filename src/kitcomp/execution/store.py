@@ -85,18 +85,19 @@ class Store:
             raise KitcompError(f"not a world model database: {_said(e)}", str(path)) from None
         return cls(path, db)
 
-    def save(self, record: StepRecord | None, checkpoint: dict[str, Any]) -> None:
-        """Add the record of the step just run, and make `checkpoint` the one to resume from
-        (it replaces the one before: a run of thousands of steps keeps one checkpoint, not one
-        per step, each holding the whole plan and state)."""
+    def save(self, record: StepRecord | None, checkpoint: dict[str, Any] | str) -> None:
+        """Add the record of the step just run, and make `checkpoint` (a document, or its JSON
+        text) the one to resume from (it replaces the one before: a run of thousands of steps
+        keeps one checkpoint, not one per step, each holding the whole plan and state)."""
         try:
+            text = checkpoint if isinstance(checkpoint, str) else json.dumps(checkpoint,
+                                                                             allow_nan=False)
             with self.db:
                 if record is not None:
                     doc = json.dumps(record.to_json(), allow_nan=False)
                     self.db.execute("INSERT INTO step (doc) VALUES (?)", (doc,))
                 self.db.execute("DELETE FROM checkpoint")
-                self.db.execute("INSERT INTO checkpoint (doc) VALUES (?)",
-                                (json.dumps(checkpoint, allow_nan=False),))
+                self.db.execute("INSERT INTO checkpoint (doc) VALUES (?)", (text,))
         except (sqlite3.Error, ValueError) as e:
             raise KitcompError(f"cannot write the world model: {e}", str(self.path)) from None
 

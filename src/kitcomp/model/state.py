@@ -169,10 +169,13 @@ class State:
     def to_json(self) -> dict[str, Any]:
         """Sorted lists: atoms as [predicate, args...], values as [function, args..., value]; a
         value is a JSON number when whole, else its exact decimal as a string ("0.3")."""
-        facts = self._here()
-        return {"atoms": sorted([a.predicate, *a.args] for a in facts.atoms),
-                "values": [[t.function, *t.args, v if isinstance(v, int) else number_text(v)]
-                           for t, v in sorted(facts.values.items())]}
+        return {"atoms": sorted([a.predicate, *a.args] for a in self._here().atoms),
+                "values": self.values_json()}
+
+    def values_json(self) -> list[list[Any]]:
+        """The values as `to_json` writes them: sorted [function, args..., value] lists."""
+        return [[t.function, *t.args, v if isinstance(v, int) else number_text(v)]
+                for t, v in sorted(self._here().values.items())]
 
     @classmethod
     def from_json(cls, doc: dict[str, Any]) -> State:
