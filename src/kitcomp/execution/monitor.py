@@ -95,9 +95,10 @@ class Monitor:
 
     def _evaluator(self, scene: Scene) -> Evaluator:
         """The truth tables of `scene`: a step's effects and the next step's preconditions are
-        checked on the same scene, with the same tables."""
+        checked on the same scene, with the same tables, which the scene after takes over
+        where the step did not move anything."""
         if self._last is None or self._last.scene is not scene:
-            self._last = Evaluator(self.knowledge, scene)
+            self._last = Evaluator(self.knowledge, scene, before=self._last)
         return self._last
 
     def _apply(self, state: State, step: PlanStep, failed: bool) -> State:
@@ -112,7 +113,7 @@ class Monitor:
 
     def _observed(self, state: State, scene: Scene) -> State:
         """`state` with the spatial facts `scene` shows in place of those it held."""
-        atoms, _ = observe(self.model.problem, state.atoms, Evaluator(self.knowledge, scene))
+        atoms, _ = observe(self.model.problem, state.atoms, self._evaluator(scene))
         now = state.atoms
         return state.child(added=set(atoms) - now, deleted=now - set(atoms))
 
@@ -228,7 +229,7 @@ class Monitor:
     def _goal(self, scene: Scene, state: State) -> bool:
         """Report each goal condition, as the last snapshot (spatial facts) and the world model
         (the rest) have it; whether they all hold."""
-        ev = Evaluator(self.knowledge, scene)
+        ev = self._evaluator(scene)
         self.report.goal = []
         for g in self.model.problem.goal:
             if isinstance(g, Comparison):

@@ -14,7 +14,6 @@ costs one table. A larger scene is evaluated in row blocks of the rectangles a q
 from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
@@ -35,7 +34,7 @@ from kitcomp.model.spatial import (
     Shift,
     starts_with_quantifier,
 )
-from kitcomp.model.vocabulary import DECLARED_AS
+from kitcomp.perception.declarations import Declaration, by_relation, declarations_of
 
 #: What decides when a file's declaration and the geometry disagree.
 TRUST = ("declared", "geometry")
@@ -50,9 +49,17 @@ BLOCK_ENTRIES = 1 << 22
 
 
 class Evaluator:
-    """The spatial formulas of `knowledge`, evaluated on `scene`."""
+    """The spatial formulas of `knowledge`, evaluated on `scene`.
 
-    def __init__(self, knowledge: Knowledge, scene: Scene, trust: str = "declared") -> None:
+    `before`: the evaluator of an earlier scene of the same objects (the scene before a step of
+    a run). What did not change is taken over from it: the whole RCC8 and direction tables,
+    recomputed in the rows and columns of the objects whose bounds changed (it gives them up),
+    the declarations of objects declared as before, the class masks. A scene after a step
+    costs what the step moved, the same answers as a scene evaluated afresh.
+    """
+
+    def __init__(self, knowledge: Knowledge, scene: Scene, trust: str = "declared",
+                 before: Evaluator | None = None) -> None:
         if trust not in TRUST:
             raise ModelError(f"trust {trust!r}: one of {', '.join(TRUST)}")
         self.knowledge = knowledge
@@ -66,10 +73,34 @@ class Evaluator:
         self._kept = _Pass(self)
         self._whole: dict[str, NDArray[np.int8]] = {}  # "rcc8", "directions": N-by-N tables
         self._classes: dict[str, NDArray[np.bool_]] = {}
-        self.declarations = _declarations(knowledge, scene)
+        self._depths: dict[Formula, int] = {}
+        same = before if before is not None and _same_objects(before, self) else None
+        #: Whole code tables are made on first use, for a following scene to take over.
+        self.tracking = same is not None and self.full
+        self._of: list[tuple[Declaration, ...]] = declarations_of(
+            knowledge, scene, same.scene if same else None, same._of if same else None)
+        self.declarations = [d for ds in self._of for d in ds]
         self._declared = {name: (np.array([d.a for d in ds], dtype=np.intp),
                                  np.array([d.b for d in ds], dtype=np.intp))
-                          for name, ds in _by_relation(self.declarations).items()}
+                          for name, ds in by_relation(self.declarations).items()}
+        if same is not None:
+            self._take_over(same)
+
+    def _take_over(self, before: Evaluator) -> None:
+        """`before`'s class masks and whole code tables, updated where objects moved."""
+        if tuple(o.cls for o in before.scene.objects) == tuple(o.cls for o in self.scene.objects):
+            self._classes = before._classes
+        moved = np.flatnonzero((self.lo != before.lo).any(axis=1)
+                               | (self.hi != before.hi).any(axis=1))
+        tol = self.scene.tolerance
+        for kind, codes in before._whole.items():
+            compute = rcc8_between if kind == "rcc8" else directions_between
+            if len(moved):
+                lo, hi = self.lo[moved], self.hi[moved]
+                codes[moved, :, :] = compute(lo, hi, self.lo, self.hi, tol)
+                codes[:, moved, :] = compute(self.lo, self.hi, lo, hi, tol)
+            self._whole[kind] = codes
+        before._whole, before._kept = {}, _Pass(before)  # updated for this scene: not `before`'s
 
     # ------------------------------------------------------------------ raw codes
     def codes_between(self, rows: Index, cols: Index) -> NDArray[np.int8]:
@@ -85,7 +116,8 @@ class Evaluator:
         the scene keeps it (made on first use), else computed for the rectangle alone."""
         compute = rcc8_between if kind == "rcc8" else directions_between
         kept = self._whole.get(kind)
-        if kept is not None or (self.full and rows is self.every and cols is self.every):
+        whole = rows is self.every and cols is self.every
+        if kept is not None or (self.full and (whole or self.tracking)):
             if kept is None:
                 kept = self._whole[kind] = compute(self.lo, self.hi, self.lo, self.hi,
                                                    self.scene.tolerance)
@@ -119,6 +151,13 @@ class Evaluator:
         """Whether `formula` holds on the pair (a, b) of object positions."""
         one_a, one_b = np.array([a], dtype=np.intp), np.array([b], dtype=np.intp)
         return bool(self.block(formula, one_a, one_b)[0, 0])
+
+    def depth(self, f: Formula) -> int:
+        """`quantifier_depth` of `f`, computed once."""
+        known = self._depths.get(f)
+        if known is None:
+            known = self._depths[f] = quantifier_depth(f, self.knowledge)
+        return known
 
     def of_class(self, cls: str) -> NDArray[np.bool_]:
         """Which scene objects are of Kitting class `cls` (or below it)."""
@@ -297,7 +336,7 @@ class _Pass:
         """A conjunction in a large scene: the cheap conjuncts first, then each further one only
         on the rows and columns where the conjunction can still hold (a quantifier over every
         object is then asked of a few pairs, not of all)."""
-        items = sorted(f.items, key=lambda i: quantifier_depth(i, self.ev.knowledge))
+        items = sorted(f.items, key=self.ev.depth)
         result = np.array(self.table(items[0], rows, cols))
         for item in items[1:]:
             live_rows, live_cols = result.any(axis=1), result.any(axis=0)
@@ -369,31 +408,7 @@ def quantifier_depth(f: Formula, knowledge: Knowledge) -> int:
     return 0
 
 
-@dataclass(frozen=True)
-class Declaration:
-    """A file's word that object a is In or On object b, and the relation it stands for."""
-
-    kind: str
-    a: int
-    b: int
-    relation: str
-    #: The relations that bear the declaration out, when one holds (the first is `relation`).
-    relations: tuple[str, ...] = ()
-
-
-def _declarations(knowledge: Knowledge, scene: Scene) -> list[Declaration]:
-    defined = {r.name for r in knowledge.spatial.relations}
-    found = []
-    for a, o in enumerate(scene.objects):
-        for kind, other in o.declared:
-            relations = tuple(r for r in DECLARED_AS.get(kind, ()) if r in defined)
-            if relations:
-                found.append(Declaration(kind, a, scene.index(other), relations[0], relations))
-    return found
-
-
-def _by_relation(declarations: list[Declaration]) -> dict[str, list[Declaration]]:
-    out: dict[str, list[Declaration]] = {}
-    for d in declarations:
-        out.setdefault(d.relation, []).append(d)
-    return out
+def _same_objects(before: Evaluator, ev: Evaluator) -> bool:
+    """Whether `ev`'s scene has `before`'s objects in the same order, judged alike."""
+    return (before.names == ev.names and before.knowledge is ev.knowledge
+            and before.trust == ev.trust and before.scene.tolerance == ev.scene.tolerance)
