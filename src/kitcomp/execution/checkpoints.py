@@ -74,6 +74,6 @@ class CheckpointText:
         values = state.values
         if self._values is None or self._values[0] != values:
             self._values = (values, _dumps(state.values_json()))
-        texts = self._texts
-        return (f'{{"atoms": [{", ".join(texts[k] for k in self._order)}], '
+        atoms_text = ", ".join(map(self._texts.__getitem__, self._order))
+        return (f'{{"atoms": [{atoms_text}], '
                 f'"values": {self._values[1]}}}')

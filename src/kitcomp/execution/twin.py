@@ -134,5 +134,6 @@ class Twin:
                                   state.atoms)
         self.steps += 1
         self.model.step(step, number=self.steps)
-        self.last = replace(self.model.scene, source=TWIN_SOURCE)
+        scene = self.model.scene  # posed from `current`, whose source it keeps: the twin's
+        self.last = scene if scene.source == TWIN_SOURCE else replace(scene, source=TWIN_SOURCE)
         return self.last

@@ -46,6 +46,8 @@ AXIS = {"x": Axis.X, "y": Axis.Y, "z": Axis.Z}
 FULL_TABLE_OBJECTS = 2500
 #: Pair entries (rows * columns) of one block of a large scene's evaluation.
 BLOCK_ENTRIES = 1 << 22
+#: Table entries kept of the questions asked on a few pairs, at most (then they start again).
+ASKED_ENTRIES = 1 << 23
 
 
 class Evaluator:
@@ -71,6 +73,8 @@ class Evaluator:
         self.every: Index = np.arange(self.count, dtype=np.intp)
         self.full = self.count <= FULL_TABLE_OBJECTS
         self._kept = _Pass(self)
+        self._asked = _Pass(self)  # the tables of questions on a few pairs
+        self._ones: dict[int, Index] = {}
         self._whole: dict[str, NDArray[np.int8]] = {}  # "rcc8", "directions": N-by-N tables
         self._classes: dict[str, NDArray[np.bool_]] = {}
         self._depths: dict[Formula, int] = {}
@@ -100,7 +104,8 @@ class Evaluator:
                 codes[moved, :, :] = compute(lo, hi, self.lo, self.hi, tol)
                 codes[:, moved, :] = compute(self.lo, self.hi, lo, hi, tol)
             self._whole[kind] = codes
-        before._whole, before._kept = {}, _Pass(before)  # updated for this scene: not `before`'s
+        # the tables are this scene's now: `before` makes its own again if asked
+        before._whole, before._kept, before._asked = {}, _Pass(before), _Pass(before)
 
     # ------------------------------------------------------------------ raw codes
     def codes_between(self, rows: Index, cols: Index) -> NDArray[np.int8]:
@@ -145,12 +150,21 @@ class Evaluator:
         if self.full and (whole or self._kept.has(formula)):
             table = self._kept.table(formula, self.every, self.every)
             return table if whole else np.asarray(table[np.ix_(rows, cols)])
-        return _Pass(self).table(formula, rows, cols)
+        if self._asked.entries > ASKED_ENTRIES:
+            self._asked = _Pass(self)
+        return self._asked.table(formula, rows, cols)
+
+    def one(self, a: int) -> Index:
+        """Position `a` as an index array, the same one each time: the questions on an object
+        share the tables of their subformulas (the checks of a step, and the next step's)."""
+        found = self._ones.get(a)
+        if found is None:
+            found = self._ones[a] = np.array([a], dtype=np.intp)
+        return found
 
     def value(self, formula: Formula, a: int, b: int) -> bool:
         """Whether `formula` holds on the pair (a, b) of object positions."""
-        one_a, one_b = np.array([a], dtype=np.intp), np.array([b], dtype=np.intp)
-        return bool(self.block(formula, one_a, one_b)[0, 0])
+        return bool(self.block(formula, self.one(a), self.one(b))[0, 0])
 
     def depth(self, f: Formula) -> int:
         """`quantifier_depth` of `f`, computed once."""
@@ -231,7 +245,7 @@ class Evaluator:
             return self.value(definition.formula, index[0], index[1])
         if starts_with_quantifier(definition.formula):
             return self.value(definition.formula, index[0], index[0])
-        row = self.block(definition.formula, np.array(index[:1], dtype=np.intp), self.every)[0]
+        row = self.block(definition.formula, self.one(index[0]), self.every)[0]
         return bool(np.any(np.delete(row, index[0])))
 
     def true_atoms(self, requests: Sequence[tuple[str, list[Index]]]) -> Iterator[Atom]:
@@ -299,6 +313,7 @@ class _Pass:
         self.memo: dict[tuple[Formula, int, int], Table] = {}
         self.codes: dict[tuple[bool, int, int], NDArray[np.int8]] = {}
         self.alive: dict[int, Index] = {}  # the index arrays whose ids are memo keys
+        self.entries = 0  # of the tables kept
 
     def has(self, f: Formula) -> bool:
         """Whether the whole table of `f` is known."""
@@ -312,6 +327,7 @@ class _Pass:
             known = self._compute(f, rows, cols)
             known.setflags(write=False)
             self.memo[key] = known
+            self.entries += known.size
         return known
 
     def _compute(self, f: Formula, rows: Index, cols: Index) -> Table:
