@@ -3,6 +3,7 @@ and the spatial relation each stands for in the ontology (model.vocabulary.DECLA
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from kitcomp.model.knowledge import Knowledge
@@ -22,21 +23,20 @@ class Declaration:
     relations: tuple[str, ...] = ()
 
 
-def declarations_of(knowledge: Knowledge, scene: Scene, before: Scene | None,
-                     known: list[tuple[Declaration, ...]] | None
-                     ) -> list[tuple[Declaration, ...]]:
-    """The declarations of each object of `scene`, in order; those of an object declared as in
-    `before` (a scene of the same objects) are `known`'s."""
+def declarations_of(knowledge: Knowledge, scene: Scene,
+                    known: list[tuple[Declaration, ...]] | None = None,
+                    changed: Sequence[int] = ()) -> list[tuple[Declaration, ...]]:
+    """The declarations of each object of `scene`, in order. With `known`, those of a scene of
+    the same objects in which only the objects at positions `changed` were not these."""
     defined = {r.name for r in knowledge.spatial.relations}
     relations = {kind: tuple(r for r in names if r in defined)
                  for kind, names in DECLARED_AS.items()}
-    found: list[tuple[Declaration, ...]] = []
-    for a, o in enumerate(scene.objects):
-        if before is not None and known is not None and before.objects[a].declared == o.declared:
-            found.append(known[a])
-            continue
-        found.append(tuple(Declaration(kind, a, scene.index(other), rs[0], rs)
-                           for kind, other in o.declared if (rs := relations.get(kind, ()))))
+    found: list[tuple[Declaration, ...]] = (list(known) if known is not None
+                                             else [() for _ in scene.objects])
+    for a in changed if known is not None else range(len(scene.objects)):
+        found[a] = tuple(Declaration(kind, a, scene.index(other), rs[0], rs)
+                         for kind, other in scene.objects[a].declared
+                         if (rs := relations.get(kind, ())))
     return found
 
 

@@ -68,7 +68,16 @@ class Evaluator:
         self.scene = scene
         self.trust = trust
         self.names = scene.names
-        self.lo, self.hi = bounds_arrays(scene)
+        same = before if before is not None and _same_objects(before, self) else None
+        #: The positions of objects not `before`'s (the others are as they were).
+        changed = [] if same is None else [i for i, (o, p) in enumerate(
+            zip(scene.objects, same.scene.objects, strict=True)) if o is not p]
+        if same is None:
+            self.lo, self.hi = bounds_arrays(scene)
+        else:
+            self.lo, self.hi = same.lo.copy(), same.hi.copy()
+            for i in changed:
+                self.lo[i], self.hi[i] = scene.objects[i].lo, scene.objects[i].hi
         self.count = len(self.names)
         self.every: Index = np.arange(self.count, dtype=np.intp)
         self.full = self.count <= FULL_TABLE_OBJECTS
@@ -77,25 +86,25 @@ class Evaluator:
         self._ones: dict[int, Index] = {}
         self._whole: dict[str, NDArray[np.int8]] = {}  # "rcc8", "directions": N-by-N tables
         self._classes: dict[str, NDArray[np.bool_]] = {}
-        self._depths: dict[Formula, int] = {}
-        same = before if before is not None and _same_objects(before, self) else None
+        self._depths: dict[Formula, int] = same._depths if same is not None else {}
         #: Whole code tables are made on first use, for a following scene to take over.
         self.tracking = same is not None and self.full
         self._of: list[tuple[Declaration, ...]] = declarations_of(
-            knowledge, scene, same.scene if same else None, same._of if same else None)
+            knowledge, scene, same._of if same is not None else None, changed)
         self.declarations = [d for ds in self._of for d in ds]
         self._declared = {name: (np.array([d.a for d in ds], dtype=np.intp),
                                  np.array([d.b for d in ds], dtype=np.intp))
                           for name, ds in by_relation(self.declarations).items()}
         if same is not None:
-            self._take_over(same)
+            self._take_over(same, changed)
 
-    def _take_over(self, before: Evaluator) -> None:
+    def _take_over(self, before: Evaluator, changed: list[int]) -> None:
         """`before`'s class masks and whole code tables, updated where objects moved."""
-        if tuple(o.cls for o in before.scene.objects) == tuple(o.cls for o in self.scene.objects):
+        objects, earlier = self.scene.objects, before.scene.objects
+        if all(objects[i].cls == earlier[i].cls for i in changed):
             self._classes = before._classes
-        moved = np.flatnonzero((self.lo != before.lo).any(axis=1)
-                               | (self.hi != before.hi).any(axis=1))
+        moved = np.array([i for i in changed if objects[i].lo != earlier[i].lo
+                          or objects[i].hi != earlier[i].hi], dtype=np.intp)
         tol = self.scene.tolerance
         for kind, codes in before._whole.items():
             compute = rcc8_between if kind == "rcc8" else directions_between
