@@ -40,8 +40,13 @@ def _rss_kb(pid: int) -> int:
 
 
 def _children(pid: int) -> list[int]:
+    """The children of process `pid` now; none when it ended while they were read."""
     found: list[int] = []
-    for task in Path(f"/proc/{pid}/task").glob("*/children"):
+    try:
+        tasks = list(Path(f"/proc/{pid}/task").glob("*/children"))
+    except OSError:  # its /proc folder went while it was listed
+        return found
+    for task in tasks:
         try:
             found += [int(c) for c in task.read_text().split()]
         except OSError:

@@ -45,3 +45,17 @@ def test_a_redirected_run_prints_only_its_results() -> None:
                           text=True, check=True)
     assert done.stderr == ""
     assert done.stdout.startswith("took ")
+
+
+def test_a_process_that_ends_while_it_is_sampled_has_no_children(monkeypatch) -> None:
+    """The memory sampler reads /proc/PID/task/*/children; a process that ends in the middle
+    of it (its folder gone while listed) has none, and the sampler goes on (it used to die with
+    FileNotFoundError, and the peak memory of the command was what it had seen so far)."""
+    from benchmarks import proc
+
+    def gone(self: Path, pattern: str) -> list[Path]:
+        raise FileNotFoundError(2, "No such file or directory", str(self))
+
+    monkeypatch.setattr(Path, "glob", gone)
+    assert proc._children(os.getpid()) == []
+    assert proc._tree_rss_kb(os.getpid()) > 0
