@@ -90,3 +90,24 @@ def test_monitored_reports_are_the_reports_of_fresh_tables(tmp_path: Path,
              for name, args in runs.items()}
     assert taken_over == fresh
     assert [len(r["plans"]) for r in fresh.values()] == [1, 2]  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("limit", [1 << 23, 64])
+def test_questions_sharing_their_tables_get_the_answers_of_questions_asked_alone(
+        monkeypatch: pytest.MonkeyPatch, limit: int) -> None:
+    """Every spatial predicate of every binding of the a2b2c1 cell, asked of one evaluator (the
+    questions share their subformulas' tables; with a small limit they start again often)."""
+    from kitcomp.perception import evaluate
+    from kitcomp.perception.checks import all_bindings
+
+    monkeypatch.setattr(evaluate, "ASKED_ENTRIES", limit)
+    cell = load_cell(EXAMPLE)
+    scene = start_scene(cell)
+    shared = Evaluator(cell.knowledge, scene)
+    literals = all_bindings(shared)
+    answers = [shared.holds(lit.atom.predicate, lit.atom.args) for lit in literals]
+    again = [shared.holds(lit.atom.predicate, lit.atom.args) for lit in reversed(literals)]
+    alone = [Evaluator(cell.knowledge, scene).holds(lit.atom.predicate, lit.atom.args)
+             for lit in literals]
+    assert answers == alone == again[::-1]
+    assert len(literals) > 100 and 0 < sum(bool(a) for a in answers) < len(answers)
