@@ -41,11 +41,13 @@ def test_tables_taken_over_step_by_step_are_the_tables_of_each_scene(drop: int) 
     twin = twin_for(cell, start_scene(cell), cell.compiled.problem.init)
     before: Evaluator | None = None
     scenes: list[Scene] = []
+    taken = 0
     for number, step in enumerate(steps, start=1):
         twin.step(step, "drop" if number == drop else "", number)
         scene = twin.scene
         scenes.append(scene)
         ev, fresh = Evaluator(knowledge, scene, before=before), Evaluator(knowledge, scene)
+        taken += ev.tracking
         literals = action_literals(knowledge, step, "post")
         if number < len(steps):
             literals += action_literals(knowledge, steps[number], "pre")
@@ -56,6 +58,7 @@ def test_tables_taken_over_step_by_step_are_the_tables_of_each_scene(drop: int) 
             _same_tables(before, Evaluator(knowledge, before.scene))
         before = ev
     assert len({s.get("part_a_1").lo for s in scenes}) > 2  # parts moved
+    assert len(steps) > taken > len(steps) / 2  # most steps took over; a few moved too much
 
 
 def _fresh_tables(self: Monitor, scene: Scene) -> Evaluator:

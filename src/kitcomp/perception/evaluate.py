@@ -48,6 +48,9 @@ FULL_TABLE_OBJECTS = 2500
 BLOCK_ENTRIES = 1 << 22
 #: Table entries kept of the questions asked on a few pairs, at most (then they start again).
 ASKED_ENTRIES = 1 << 23
+#: A scene takes over the whole tables of the one before while at most 1 / MOVED_SHARE of its
+#: objects moved (updating k rows and columns costs 2 k N pairs, the whole table N * N).
+MOVED_SHARE = 4
 
 
 class Evaluator:
@@ -87,8 +90,12 @@ class Evaluator:
         self._whole: dict[str, NDArray[np.int8]] = {}  # "rcc8", "directions": N-by-N tables
         self._classes: dict[str, NDArray[np.bool_]] = {}
         self._depths: dict[Formula, int] = same._depths if same is not None else {}
-        #: Whole code tables are made on first use, for a following scene to take over.
-        self.tracking = same is not None and self.full
+        moved = [] if same is None else [i for i in changed if (
+            scene.objects[i].lo != same.scene.objects[i].lo
+            or scene.objects[i].hi != same.scene.objects[i].hi)]
+        #: Whole code tables are made on first use, for a following scene to take over (when
+        #: a step moves a few objects; after a step that moves many, rectangles are cheaper).
+        self.tracking = same is not None and self.full and MOVED_SHARE * len(moved) <= self.count
         self._of: list[tuple[Declaration, ...]] = declarations_of(
             knowledge, scene, same._of if same is not None else None, changed)
         self.declarations = [d for ds in self._of for d in ds]
@@ -96,15 +103,15 @@ class Evaluator:
                                  np.array([d.b for d in ds], dtype=np.intp))
                           for name, ds in by_relation(self.declarations).items()}
         if same is not None:
-            self._take_over(same, changed)
+            self._take_over(same, changed, np.array(moved, dtype=np.intp))
 
-    def _take_over(self, before: Evaluator, changed: list[int]) -> None:
+    def _take_over(self, before: Evaluator, changed: list[int], moved: Index) -> None:
         """`before`'s class masks and whole code tables, updated where objects moved."""
         objects, earlier = self.scene.objects, before.scene.objects
         if all(objects[i].cls == earlier[i].cls for i in changed):
             self._classes = before._classes
-        moved = np.array([i for i in changed if objects[i].lo != earlier[i].lo
-                          or objects[i].hi != earlier[i].hi], dtype=np.intp)
+        if not self.tracking or not before._whole:
+            return
         tol = self.scene.tolerance
         for kind, codes in before._whole.items():
             compute = rcc8_between if kind == "rcc8" else directions_between
