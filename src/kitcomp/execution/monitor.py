@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Protocol, runtime_checkable
 
 from kitcomp.errors import KitcompError
+from kitcomp.execution.checkpoints import CheckpointText
 from kitcomp.execution.fmea import diagnose
 from kitcomp.execution.records import SNAPSHOT, TWIN, PhaseRecord, Report, StepRecord
 from kitcomp.execution.store import Checkpoint, Store
@@ -92,6 +93,7 @@ class Monitor:
         self._last: Evaluator | None = None
         #: How often each step failed from each sensed state (phase, step, atoms, values).
         self._failures: Counter[tuple[object, ...]] = Counter()
+        self._texts = CheckpointText()
 
     def _check(self, scene: Scene, step: PlanStep, phase: str) -> list[Check]:
         return run_checks(self._evaluator(scene), action_literals(self.knowledge, step, phase),
@@ -99,9 +101,10 @@ class Monitor:
 
     def _evaluator(self, scene: Scene) -> Evaluator:
         """The truth tables of `scene`: a step's effects and the next step's preconditions are
-        checked on the same scene, with the same tables."""
+        checked on the same scene, with the same tables, which the scene after takes over
+        where the step did not move anything."""
         if self._last is None or self._last.scene is not scene:
-            self._last = Evaluator(self.knowledge, scene)
+            self._last = Evaluator(self.knowledge, scene, before=self._last)
         return self._last
 
     def _apply(self, state: State, step: PlanStep, failed: bool) -> State:
@@ -116,7 +119,7 @@ class Monitor:
 
     def _observed(self, state: State, scene: Scene) -> State:
         """`state` with the spatial facts `scene` shows in place of those it held."""
-        atoms, _ = observe(self.model.problem, state.atoms, Evaluator(self.knowledge, scene))
+        atoms, _ = observe(self.model.problem, state.atoms, self._evaluator(scene))
         now = state.atoms
         return state.child(added=set(atoms) - now, deleted=now - set(atoms))
 
@@ -133,10 +136,9 @@ class Monitor:
 
     def _checkpoint(self, plan: list[PlanStep], index: int, state: State, scene_index: int,
                     record: StepRecord | None) -> None:
-        self.store.save(record, {"plan": [s.to_json() for s in plan], "index": index,
-                                 "scene": scene_index, "state": state.to_json(),
-                                 "status": self.report.status, "message": self.report.message,
-                                 "plans": self.report.plans})
+        self.store.save(record, self._texts.text(plan, index, scene_index, state,
+                                                 self.report.status, self.report.message,
+                                                 self.report.plans))
 
     def run(self, plan: Sequence[PlanStep], scene: Scene, state: State,
             index: int = 0, scene_index: int = 0) -> Report:
@@ -246,7 +248,7 @@ class Monitor:
     def _goal(self, scene: Scene, state: State) -> bool:
         """Report each goal condition, as the last snapshot (spatial facts) and the world model
         (the rest) have it; whether they all hold."""
-        ev = Evaluator(self.knowledge, scene)
+        ev = self._evaluator(scene)
         self.report.goal = []
         for g in self.model.problem.goal:
             if isinstance(g, Comparison):

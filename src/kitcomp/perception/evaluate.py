@@ -14,7 +14,6 @@ costs one table. A larger scene is evaluated in row blocks of the rectangles a q
 from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
@@ -35,7 +34,7 @@ from kitcomp.model.spatial import (
     Shift,
     starts_with_quantifier,
 )
-from kitcomp.model.vocabulary import DECLARED_AS
+from kitcomp.perception.declarations import Declaration, by_relation, declarations_of
 
 #: What decides when a file's declaration and the geometry disagree.
 TRUST = ("declared", "geometry")
@@ -47,29 +46,82 @@ AXIS = {"x": Axis.X, "y": Axis.Y, "z": Axis.Z}
 FULL_TABLE_OBJECTS = 2500
 #: Pair entries (rows * columns) of one block of a large scene's evaluation.
 BLOCK_ENTRIES = 1 << 22
+#: Table entries kept of the questions asked on a few pairs, at most (then they start again).
+ASKED_ENTRIES = 1 << 23
+#: A scene takes over the whole tables of the one before while at most 1 / MOVED_SHARE of its
+#: objects moved (updating k rows and columns costs 2 k N pairs, the whole table N * N).
+MOVED_SHARE = 4
 
 
 class Evaluator:
-    """The spatial formulas of `knowledge`, evaluated on `scene`."""
+    """The spatial formulas of `knowledge`, evaluated on `scene`.
 
-    def __init__(self, knowledge: Knowledge, scene: Scene, trust: str = "declared") -> None:
+    `before`: the evaluator of an earlier scene of the same objects (the scene before a step of
+    a run). What did not change is taken over from it: the whole RCC8 and direction tables,
+    recomputed in the rows and columns of the objects whose bounds changed (it gives them up),
+    the declarations of objects declared as before, the class masks. A scene after a step
+    costs what the step moved, the same answers as a scene evaluated afresh.
+    """
+
+    def __init__(self, knowledge: Knowledge, scene: Scene, trust: str = "declared",
+                 before: Evaluator | None = None) -> None:
         if trust not in TRUST:
             raise ModelError(f"trust {trust!r}: one of {', '.join(TRUST)}")
         self.knowledge = knowledge
         self.scene = scene
         self.trust = trust
         self.names = scene.names
-        self.lo, self.hi = bounds_arrays(scene)
+        same = before if before is not None and _same_objects(before, self) else None
+        #: The positions of objects not `before`'s (the others are as they were).
+        changed = [] if same is None else [i for i, (o, p) in enumerate(
+            zip(scene.objects, same.scene.objects, strict=True)) if o is not p]
+        if same is None:
+            self.lo, self.hi = bounds_arrays(scene)
+        else:
+            self.lo, self.hi = same.lo.copy(), same.hi.copy()
+            for i in changed:
+                self.lo[i], self.hi[i] = scene.objects[i].lo, scene.objects[i].hi
         self.count = len(self.names)
         self.every: Index = np.arange(self.count, dtype=np.intp)
         self.full = self.count <= FULL_TABLE_OBJECTS
         self._kept = _Pass(self)
+        self._asked = _Pass(self)  # the tables of questions on a few pairs
+        self._ones: dict[int, Index] = {}
         self._whole: dict[str, NDArray[np.int8]] = {}  # "rcc8", "directions": N-by-N tables
         self._classes: dict[str, NDArray[np.bool_]] = {}
-        self.declarations = _declarations(knowledge, scene)
+        self._depths: dict[Formula, int] = same._depths if same is not None else {}
+        moved = [] if same is None else [i for i in changed if (
+            scene.objects[i].lo != same.scene.objects[i].lo
+            or scene.objects[i].hi != same.scene.objects[i].hi)]
+        #: Whole code tables are made on first use, for a following scene to take over (when
+        #: a step moves a few objects; after a step that moves many, rectangles are cheaper).
+        self.tracking = same is not None and self.full and MOVED_SHARE * len(moved) <= self.count
+        self._of: list[tuple[Declaration, ...]] = declarations_of(
+            knowledge, scene, same._of if same is not None else None, changed)
+        self.declarations = [d for ds in self._of for d in ds]
         self._declared = {name: (np.array([d.a for d in ds], dtype=np.intp),
                                  np.array([d.b for d in ds], dtype=np.intp))
-                          for name, ds in _by_relation(self.declarations).items()}
+                          for name, ds in by_relation(self.declarations).items()}
+        if same is not None:
+            self._take_over(same, changed, np.array(moved, dtype=np.intp))
+
+    def _take_over(self, before: Evaluator, changed: list[int], moved: Index) -> None:
+        """`before`'s class masks and whole code tables, updated where objects moved."""
+        objects, earlier = self.scene.objects, before.scene.objects
+        if all(objects[i].cls == earlier[i].cls for i in changed):
+            self._classes = before._classes
+        if not self.tracking or not before._whole:
+            return
+        tol = self.scene.tolerance
+        for kind, codes in before._whole.items():
+            compute = rcc8_between if kind == "rcc8" else directions_between
+            if len(moved):
+                lo, hi = self.lo[moved], self.hi[moved]
+                codes[moved, :, :] = compute(lo, hi, self.lo, self.hi, tol)
+                codes[:, moved, :] = compute(self.lo, self.hi, lo, hi, tol)
+            self._whole[kind] = codes
+        # the tables are this scene's now: `before` makes its own again if asked
+        before._whole, before._kept, before._asked = {}, _Pass(before), _Pass(before)
 
     # ------------------------------------------------------------------ raw codes
     def codes_between(self, rows: Index, cols: Index) -> NDArray[np.int8]:
@@ -85,7 +137,8 @@ class Evaluator:
         the scene keeps it (made on first use), else computed for the rectangle alone."""
         compute = rcc8_between if kind == "rcc8" else directions_between
         kept = self._whole.get(kind)
-        if kept is not None or (self.full and rows is self.every and cols is self.every):
+        whole = rows is self.every and cols is self.every
+        if kept is not None or (self.full and (whole or self.tracking)):
             if kept is None:
                 kept = self._whole[kind] = compute(self.lo, self.hi, self.lo, self.hi,
                                                    self.scene.tolerance)
@@ -113,12 +166,28 @@ class Evaluator:
         if self.full and (whole or self._kept.has(formula)):
             table = self._kept.table(formula, self.every, self.every)
             return table if whole else np.asarray(table[np.ix_(rows, cols)])
-        return _Pass(self).table(formula, rows, cols)
+        if self._asked.entries > ASKED_ENTRIES:
+            self._asked = _Pass(self)
+        return self._asked.table(formula, rows, cols)
+
+    def one(self, a: int) -> Index:
+        """Position `a` as an index array, the same one each time: the questions on an object
+        share the tables of their subformulas (the checks of a step, and the next step's)."""
+        found = self._ones.get(a)
+        if found is None:
+            found = self._ones[a] = np.array([a], dtype=np.intp)
+        return found
 
     def value(self, formula: Formula, a: int, b: int) -> bool:
         """Whether `formula` holds on the pair (a, b) of object positions."""
-        one_a, one_b = np.array([a], dtype=np.intp), np.array([b], dtype=np.intp)
-        return bool(self.block(formula, one_a, one_b)[0, 0])
+        return bool(self.block(formula, self.one(a), self.one(b))[0, 0])
+
+    def depth(self, f: Formula) -> int:
+        """`quantifier_depth` of `f`, computed once."""
+        known = self._depths.get(f)
+        if known is None:
+            known = self._depths[f] = quantifier_depth(f, self.knowledge)
+        return known
 
     def of_class(self, cls: str) -> NDArray[np.bool_]:
         """Which scene objects are of Kitting class `cls` (or below it)."""
@@ -192,7 +261,7 @@ class Evaluator:
             return self.value(definition.formula, index[0], index[1])
         if starts_with_quantifier(definition.formula):
             return self.value(definition.formula, index[0], index[0])
-        row = self.block(definition.formula, np.array(index[:1], dtype=np.intp), self.every)[0]
+        row = self.block(definition.formula, self.one(index[0]), self.every)[0]
         return bool(np.any(np.delete(row, index[0])))
 
     def true_atoms(self, requests: Sequence[tuple[str, list[Index]]]) -> Iterator[Atom]:
@@ -260,6 +329,7 @@ class _Pass:
         self.memo: dict[tuple[Formula, int, int], Table] = {}
         self.codes: dict[tuple[bool, int, int], NDArray[np.int8]] = {}
         self.alive: dict[int, Index] = {}  # the index arrays whose ids are memo keys
+        self.entries = 0  # of the tables kept
 
     def has(self, f: Formula) -> bool:
         """Whether the whole table of `f` is known."""
@@ -273,6 +343,7 @@ class _Pass:
             known = self._compute(f, rows, cols)
             known.setflags(write=False)
             self.memo[key] = known
+            self.entries += known.size
         return known
 
     def _compute(self, f: Formula, rows: Index, cols: Index) -> Table:
@@ -297,7 +368,7 @@ class _Pass:
         """A conjunction in a large scene: the cheap conjuncts first, then each further one only
         on the rows and columns where the conjunction can still hold (a quantifier over every
         object is then asked of a few pairs, not of all)."""
-        items = sorted(f.items, key=lambda i: quantifier_depth(i, self.ev.knowledge))
+        items = sorted(f.items, key=self.ev.depth)
         result = np.array(self.table(items[0], rows, cols))
         for item in items[1:]:
             live_rows, live_cols = result.any(axis=1), result.any(axis=0)
@@ -369,31 +440,7 @@ def quantifier_depth(f: Formula, knowledge: Knowledge) -> int:
     return 0
 
 
-@dataclass(frozen=True)
-class Declaration:
-    """A file's word that object a is In or On object b, and the relation it stands for."""
-
-    kind: str
-    a: int
-    b: int
-    relation: str
-    #: The relations that bear the declaration out, when one holds (the first is `relation`).
-    relations: tuple[str, ...] = ()
-
-
-def _declarations(knowledge: Knowledge, scene: Scene) -> list[Declaration]:
-    defined = {r.name for r in knowledge.spatial.relations}
-    found = []
-    for a, o in enumerate(scene.objects):
-        for kind, other in o.declared:
-            relations = tuple(r for r in DECLARED_AS.get(kind, ()) if r in defined)
-            if relations:
-                found.append(Declaration(kind, a, scene.index(other), relations[0], relations))
-    return found
-
-
-def _by_relation(declarations: list[Declaration]) -> dict[str, list[Declaration]]:
-    out: dict[str, list[Declaration]] = {}
-    for d in declarations:
-        out.setdefault(d.relation, []).append(d)
-    return out
+def _same_objects(before: Evaluator, ev: Evaluator) -> bool:
+    """Whether `ev`'s scene has `before`'s objects in the same order, judged alike."""
+    return (before.names == ev.names and before.knowledge is ev.knowledge
+            and before.trust == ev.trust and before.scene.tolerance == ev.scene.tolerance)
