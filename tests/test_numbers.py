@@ -12,7 +12,7 @@ import pytest
 
 import kitcomp
 from kitcomp.model import Comparison, Compiled, FunctionTerm, PlanStep
-from kitcomp.model.numbers import exact, number_text, unholdable
+from kitcomp.model.numbers import UnplannableNumber, exact, number_text, plannable, unholdable
 from kitcomp.model.state import State
 from kitcomp.pddl.emit import problem_text
 from kitcomp.pddl.names import Names
@@ -74,6 +74,22 @@ def test_what_is_no_finite_number_is_refused(written: str, why: str) -> None:
 ])
 def test_a_number_a_double_cannot_hold_as_written_is_named(written: str, why: str) -> None:
     assert why in unholdable(exact(written))
+
+
+@pytest.mark.parametrize(("written", "unholdable_", "message"), [
+    ("abc", False, "'abc' is not a number"),
+    ("nan", False, "'nan' is not a finite number"),
+    ("1e400", True, "'1e400' is beyond the largest number a planner holds (about 1.8e308)"),
+    ("1e-400", True, "'1e-400' is closer to 0 than a planner's numbers reach"),
+])
+def test_a_number_a_planner_cannot_take_says_which_kind_of_refusal_it_is(
+        written: str, unholdable_: bool, message: str) -> None:
+    with pytest.raises(UnplannableNumber) as refused_:
+        plannable(written)
+    assert refused_.value.unholdable is unholdable_
+    assert str(refused_.value).startswith(message)
+    assert (refused_.value.why in str(refused_.value)) if unholdable_ else not refused_.value.why
+    assert plannable("0.3") == Fraction(3, 10)
 
 
 def test_state_values_go_to_json_and_back_exactly() -> None:

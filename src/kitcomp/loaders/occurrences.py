@@ -13,7 +13,7 @@ from kitcomp.loaders import vocab as v
 from kitcomp.loaders.graph import Graph, Lit, local_name
 from kitcomp.loaders.schema import Kind, Schema
 from kitcomp.model import MAX_PREDICATE_ARITY, Atom, Comparison, FunctionTerm
-from kitcomp.model.numbers import Number, exact, shown, unholdable
+from kitcomp.model.numbers import Number, UnplannableNumber, exact, plannable, shown
 
 
 @dataclass(frozen=True)
@@ -195,10 +195,6 @@ def checked_number(value: str | int | float, label: str, at: str) -> Number:
     """`value` as an exact number a planner holds; ModelError at `at` otherwise, naming the
     number as written: `hasFunction_Value '1e400' is beyond the largest number ...`."""
     try:
-        found = exact(value)
-    except ValueError as e:
+        return plannable(value)
+    except UnplannableNumber as e:
         raise ModelError(f"{label} {e}", at) from None
-    wrong = unholdable(found)
-    if wrong:
-        raise ModelError(f"{label} {shown(str(value))} {wrong}", at)
-    return found

@@ -117,6 +117,30 @@ def unholdable(value: Number) -> str:
     return ""
 
 
+class UnplannableNumber(ValueError):
+    """A value a planner cannot take: no finite decimal number (`unholdable` False; the message
+    is `exact`'s, naming the value) or a number a double does not hold as written (`unholdable`
+    True; `why` says it of the number, the message is the number as written and `why`)."""
+
+    def __init__(self, message: str, why: str = "") -> None:
+        super().__init__(message)
+        self.why = why
+        self.unholdable = bool(why)
+
+
+def plannable(value: int | float | Fraction | Decimal | str) -> Number:
+    """`value` as an exact number that a planner reading IEEE doubles holds as written;
+    UnplannableNumber otherwise (each reader words it for its own file)."""
+    try:
+        found = exact(value)
+    except ValueError as e:
+        raise UnplannableNumber(str(e)) from None
+    why = unholdable(found)
+    if why:
+        raise UnplannableNumber(f"{shown(str(value))} {why}", why)
+    return found
+
+
 def shown(text: str) -> str:
     """A number as written, shortened for a message when it is long."""
     text = text.strip()

@@ -46,7 +46,7 @@ from kitcomp.model import (
     PredicateDef,
     Problem,
 )
-from kitcomp.model.numbers import Number, exact, shown, unholdable
+from kitcomp.model.numbers import Number, UnplannableNumber, plannable
 from kitcomp.model.soap import condition_key, effect_key
 from kitcomp.pddl.declared import check_domain, check_problem
 from kitcomp.resources import cache_folder
@@ -272,13 +272,9 @@ def _number(value: Any, where: str) -> Number:
     line = getattr(value, "line", None)
     at = f"line {line}: " if isinstance(line, int) else ""
     try:
-        found = exact(str(value))
-    except ValueError as e:
-        raise _fail(f"{at}{e}", where) from None
-    wrong = unholdable(found)
-    if wrong:
-        raise _fail(f"{at}the number {shown(str(value))} {wrong}", where)
-    return found
+        return plannable(str(value))
+    except UnplannableNumber as e:
+        raise _fail(f"{at}{'the number ' if e.unholdable else ''}{e}", where) from None
 
 
 def _comparator(formula: Any) -> str | None:

@@ -15,7 +15,7 @@ from pathlib import Path
 from kitcomp.errors import ModelError
 from kitcomp.model.classes import ClassTree
 from kitcomp.model.derivation import BodyAtom, Instances, Origin, Rule
-from kitcomp.model.numbers import Number, exact, shown, unholdable
+from kitcomp.model.numbers import Number, UnplannableNumber, plannable, shown
 from kitcomp.model.soap import (
     Atom,
     Comparison,
@@ -122,15 +122,11 @@ class Rules:
     def _number(self, rule: Rule, text: str) -> Number:
         """The number `text` (read from an instance file or the rule), exactly."""
         try:
-            found = exact(text)
-        except ValueError:
-            raise ModelError(f"{rule.value} is {text!r}, not a number: {rule.text}",
+            return plannable(text)
+        except UnplannableNumber as e:
+            said = f"{shown(text)}, which {e.why}" if e.unholdable else f"{text!r}, not a number"
+            raise ModelError(f"{rule.value} is {said}: {rule.text}",
                              f"{self.where}: line {rule.line}") from None
-        wrong = unholdable(found)
-        if wrong:
-            raise ModelError(f"{rule.value} is {shown(text)}, which {wrong}: {rule.text}",
-                             f"{self.where}: line {rule.line}")
-        return found
 
     # ------------------------------------------------------------------ solving
     def solve(self, body: tuple[BodyAtom, ...], binding: Binding) -> Iterator[Binding]:
