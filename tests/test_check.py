@@ -258,6 +258,26 @@ def test_shipped_failure_modes_cover_the_seed(knowledge: Knowledge) -> None:
         assert m.rpn == m.severity * m.occurrence * m.detection
 
 
+@pytest.mark.parametrize(("remedy", "said"), [
+    ("put-part ?robot ?part ?kit ?worktable ?partstray; put-parts ?robot",
+     "remedy step 'put-parts ?robot': no action 'put-parts' in the domain"),
+    ("put-part ?robot ?part", "remedy step 'put-part ?robot ?part': put-part takes 5"),
+])
+def test_a_remedy_step_that_is_no_instance_of_its_action_is_refused(
+        remedy: str, said: str, tmp_path: Path, runner: CliRunner) -> None:
+    text = (ONTOLOGIES / "fmea.owl").read_text()
+    broken = text.replace(">put-part ?robot ?part ?kit ?worktable ?partstray</fmea:hasFailure",
+                          f">{remedy}</fmea:hasFailure", 1)
+    assert broken != text
+    (tmp_path / "fmea.owl").write_text(broken)
+    result = runner.invoke(main, [
+        "check-predicates", str(SCENES / "00-initial.json"),
+        "--ontology", str(ONTOLOGIES / "kitting.owl"), "--ontology", str(ONTOLOGIES / "soap.owl"),
+        "--ontology", str(tmp_path / "fmea.owl")])
+    assert result.exit_code == 2
+    assert "fmea.owl" in result.stderr and said in result.stderr, result.stderr
+
+
 @pytest.mark.parametrize(("rating", "said"), [
     ("11", "hasFailureMode_Severity '11' is not a whole number from 1 to 10"),
     ("2.5", "hasFailureMode_Severity value '2.5' is not a valid xsd:positiveInteger"),

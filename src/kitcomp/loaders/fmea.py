@@ -11,7 +11,7 @@ from kitcomp.loaders.plan import parse_step
 from kitcomp.loaders.schema import Schema
 from kitcomp.model import Domain, Literal, PlanStep
 from kitcomp.model.fmea import FailureMode
-from kitcomp.model.semantics import Inapplicable, Semantics
+from kitcomp.model.semantics import NotAnInstance, Semantics
 
 FMEA = "https://kitcomp.org/ontologies/fmea#"
 FAILURE_MODE = FMEA + "FailureMode"
@@ -58,17 +58,11 @@ def _revealing(schema: Schema, iri: str, action: str, phase: str,
 def _remedy(text: str, domain: Domain, where: str) -> tuple[PlanStep, ...]:
     """The canned plan `(action ?param ...); ...`, each step over the failed action's
     parameters (any names: the step is checked for its action and arity)."""
-    semantics = Semantics(domain)
-    steps = []
-    for part in (p.strip() for p in text.split(";")):
-        if not part:
-            continue
-        step = parse_step(part)
-        g = semantics.ground(step)
-        if isinstance(g, Inapplicable):
-            raise ModelError(f"remedy step {part!r}: {g.text()}", where)
-        steps.append(step)
-    return tuple(steps)
+    parts = (p.strip() for p in text.split(";"))
+    try:
+        return Semantics(domain).instances((part, parse_step(part)) for part in parts if part)
+    except NotAnInstance as e:
+        raise ModelError(f"remedy step {e.where!r}: {e.refusal.text()}", where) from None
 
 
 def read_failure_modes(schema: Schema, domain: Domain) -> tuple[FailureMode, ...]:

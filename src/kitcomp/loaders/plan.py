@@ -22,7 +22,7 @@ from kitcomp.model import Compiled, Domain, KittingObject
 from kitcomp.model.classes import ClassTree
 from kitcomp.model.plan import PlanStep
 from kitcomp.model.scene import Scene
-from kitcomp.model.semantics import Inapplicable, Semantics
+from kitcomp.model.semantics import NotAnInstance, Semantics
 from kitcomp.model.soap import Atom
 from kitcomp.pddl.names import Names
 from kitcomp.pddl.plans import plan_lines
@@ -81,15 +81,13 @@ def checked_steps(found: Iterable[tuple[str, PlanStep]], domain: Domain,
     instance of its action over `objects`; LoadError at the first that is not."""
     names = Names(domain, objects)
     semantics = Semantics(domain, {o.name: o.type for o in objects}, among)
-    steps = []
-    for where, step in found:
-        named = PlanStep(names.actions.original(step.action),
-                         tuple(names.objects.original(a) for a in step.args))
-        g = semantics.ground(named)
-        if isinstance(g, Inapplicable):
-            raise LoadError(f"{where}: {g.text()}", source)
-        steps.append(named)
-    return tuple(steps)
+    named = ((where, PlanStep(names.actions.original(step.action),
+                              tuple(names.objects.original(a) for a in step.args)))
+             for where, step in found)
+    try:
+        return semantics.instances(named)
+    except NotAnInstance as e:
+        raise LoadError(str(e), source) from None
 
 
 def read_cell_plan(path: Path, compiled: Compiled) -> tuple[PlanStep, ...]:

@@ -20,7 +20,7 @@ every example and on random plans, to see them agree.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from enum import Enum
 
@@ -184,6 +184,14 @@ class GroundStep:
 # ------------------------------------------------------------------------------------ semantics
 
 
+class NotAnInstance(ValueError):
+    """A written step that is no instance of its action: where it is written and why not."""
+
+    def __init__(self, where: str, refusal: Inapplicable) -> None:
+        super().__init__(f"{where}: {refusal.text()}")
+        self.where, self.refusal = where, refusal
+
+
 class Semantics:
     """The steps of `domain` over objects of the types `objects` maps them to (None: any
     names; only the action and the number of arguments are checked)."""
@@ -216,6 +224,17 @@ class Semantics:
                     return Inapplicable(Refusal.WRONG_TYPE, step, argument=position,
                                         parameter=p, found=found, among=self.among)
         return GroundStep(step, action)
+
+    def instances(self, found: Iterable[tuple[str, PlanStep]]) -> tuple[PlanStep, ...]:
+        """The steps of `found` (each with where it is written), every one an instance of its
+        action; NotAnInstance at the first that is not (each reader words it for its file)."""
+        steps = []
+        for where, step in found:
+            g = self.ground(step)
+            if isinstance(g, Inapplicable):
+                raise NotAnInstance(where, g)
+            steps.append(step)
+        return tuple(steps)
 
     def applies(self, state: State, g: GroundStep) -> bool:
         """Whether `g` applies in `state` (its precondition holds and its numeric effects can
