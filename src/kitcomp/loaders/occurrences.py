@@ -114,20 +114,28 @@ def _bind(
     return tuple(names)
 
 
+def _occurrence(schema: Schema, graph: Graph, iri: str, table: dict[str, Binding], role: str,
+                what: str) -> tuple[str, tuple[str, ...]]:
+    """The kind's name and the arguments (bound to the names in `table`) of the predicate or
+    function (`what`) occurrence `iri`."""
+    kinds, target, reference = ((schema.predicates, v.PREDICATE_TARGET, v.PREDICATE_REFERENCE)
+                                if what == "predicate" else
+                                (schema.functions, v.FUNCTION_TARGET, v.FUNCTION_REFERENCE))
+    kind = _kind_of(graph, iri, kinds, what)
+    args = _args(graph, iri, kind, target, reference, what)
+    return kind.name, _bind(schema, graph, iri, kind, args, table, role)
+
+
 def atom(schema: Schema, graph: Graph, iri: str, table: dict[str, Binding], role: str) -> Atom:
     """The predicate occurrence `iri` as an atom over the names in `table`."""
-    kind = _kind_of(graph, iri, schema.predicates, "predicate")
-    args = _args(graph, iri, kind, v.PREDICATE_TARGET, v.PREDICATE_REFERENCE, "predicate")
-    return Atom(kind.name, _bind(schema, graph, iri, kind, args, table, role))
+    return Atom(*_occurrence(schema, graph, iri, table, role, "predicate"))
 
 
 def term(
     schema: Schema, graph: Graph, iri: str, table: dict[str, Binding], role: str
 ) -> FunctionTerm:
     """The function occurrence `iri` as a term over the names in `table`."""
-    kind = _kind_of(graph, iri, schema.functions, "function")
-    args = _args(graph, iri, kind, v.FUNCTION_TARGET, v.FUNCTION_REFERENCE, "function")
-    return FunctionTerm(kind.name, _bind(schema, graph, iri, kind, args, table, role))
+    return FunctionTerm(*_occurrence(schema, graph, iri, table, role, "function"))
 
 
 def comparison(

@@ -16,6 +16,7 @@ ontology give (kitcomp.model.spatial).
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 
 from kitcomp.model.spatial import (
     AXES,
@@ -61,18 +62,19 @@ class _Parser:
         return self.tokens[self.pos][1].lower() if self.pos < len(self.tokens) else ""
 
     def disjunction(self, depth: int) -> Formula:
-        items = [self.conjunction(depth)]
-        while self.peek() == "or":
-            self.pos += 1
-            items.append(self.conjunction(depth))
-        return items[0] if len(items) == 1 else AnyOf(tuple(_flat(items, AnyOf)))
+        return self._joined("or", self.conjunction, AnyOf, depth)
 
     def conjunction(self, depth: int) -> Formula:
-        items = [self.unary(depth)]
-        while self.peek() == "and":
+        return self._joined("and", self.unary, AllOf, depth)
+
+    def _joined(self, word: str, operand: Callable[[int], Formula],
+                join: type[AllOf] | type[AnyOf], depth: int) -> Formula:
+        """One or more `operand`s separated by `word`, as one `join` of them (flattened)."""
+        items = [operand(depth)]
+        while self.peek() == word:
             self.pos += 1
-            items.append(self.unary(depth))
-        return items[0] if len(items) == 1 else AllOf(tuple(_flat(items, AllOf)))
+            items.append(operand(depth))
+        return items[0] if len(items) == 1 else join(tuple(_flat(items, join)))
 
     def unary(self, depth: int) -> Formula:
         if depth > MAX_DEPTH:
