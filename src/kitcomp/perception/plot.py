@@ -325,9 +325,13 @@ def plot_scene(scene: Scene, checks: Sequence[Check], out: Path, title: str = ""
 
 def scene_png(scene: Scene, checks: Sequence[Check], title: str = "") -> bytes:
     """The PNG bytes of the picture `plot_scene` writes."""
+    return figure_png(scene_figure(scene, checks, title))  # it says when matplotlib is missing
+
+
+def figure_png(fig: Any) -> bytes:
+    """The PNG bytes of a matplotlib figure, which is closed (its memory freed) either way."""
     import io
 
-    fig = scene_figure(scene, checks, title)  # first: it says when matplotlib is missing
     import matplotlib.pyplot as plt
 
     buffer = io.BytesIO()

@@ -8,13 +8,13 @@ besides the `sim` extra that renders.
 
 from __future__ import annotations
 
-import io
 from collections.abc import Sequence
 
 from kitcomp.execution.physics.mjcf import GHOST
 from kitcomp.execution.physics.render import Picture, View, render
 from kitcomp.model.knowledge import Knowledge
 from kitcomp.model.scene import Scene, SceneObject
+from kitcomp.perception.plot import figure_png
 from kitcomp.resources import optional_import
 
 #: Height of a label line, as a share of the picture's height.
@@ -71,12 +71,7 @@ def picture_png(picture: Picture, title: str = "", caption: str = "") -> bytes:
         fig.suptitle(title, fontsize=12, x=0.01, ha="left")
     if caption:
         fig.text(0.01, 0.01, caption, fontsize=9, ha="left", va="bottom")
-    buffer = io.BytesIO()
-    try:
-        fig.savefig(buffer, format="png")
-    finally:
-        plt.close(fig)
-    return buffer.getvalue()
+    return figure_png(fig)
 
 
 def cell_png(scene: Scene, knowledge: Knowledge, *, highlight: Sequence[str] = (),
