@@ -270,6 +270,17 @@ GOAL_OPTION = click.option("--goal", "goal", type=click.Path(path_type=Path),
                             help="Goal instance file.")
 
 
+def cell_command(name: str) -> Callable[[Callable[..., Any]], click.Command]:
+    """The command `name` that reads a cell as `command_cell` does: its PATHS (a cell folder
+    and/or ontology files), --init and --goal first, then the options decorated below it."""
+    def command(f: Callable[..., Any]) -> click.Command:
+        for decorate in (GOAL_OPTION, INIT_OPTION,
+                         click.argument("paths", nargs=-1, type=click.Path(path_type=Path))):
+            f = decorate(f)
+        return click.command(name)(f)
+    return command
+
+
 def command_cell(paths: Sequence[Path], init: Path | None, goal: Path | None,
                   scene: Path | None = None, trust: str = "declared") -> Cell:
     """The cell of a command's CELL... (a cell folder, or ontology files) with --init/--goal;

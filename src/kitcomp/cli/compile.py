@@ -10,11 +10,10 @@ import click
 
 from kitcomp.cli.common import (
     EXPLAIN_INIT_OPTION,
-    GOAL_OPTION,
-    INIT_OPTION,
     JSON_OPTION,
     MESH_OPTION,
     TRUST_OPTION,
+    cell_command,
     echo_json,
     mesh_outside,
     origin_lines,
@@ -27,10 +26,7 @@ from kitcomp.cli.outputs import OUTPUT, in_folder, refuse_overwrite
 from kitcomp.errors import KitcompError, warn
 
 
-@click.command("compile")
-@click.argument("paths", nargs=-1, type=click.Path(path_type=Path))
-@INIT_OPTION
-@GOAL_OPTION
+@cell_command("compile")
 @click.option("--init-from-scene", "scene", type=click.Path(path_type=Path),
               help="Derive the init's spatial facts from this scene snapshot.")
 @click.option("--keep-unseen", is_flag=True,

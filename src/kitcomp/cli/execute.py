@@ -17,6 +17,7 @@ from kitcomp.cli.common import (
     SCENE_OVERRIDE,
     TRUST_OPTION,
     Seconds,
+    cell_command,
     command_cell,
     echo_json,
     load_plan,
@@ -60,10 +61,7 @@ POSE_NOISE_OPTION = click.option(
          "each snapshot's positions.")
 
 
-@click.command("simulate")
-@click.argument("paths", nargs=-1, type=click.Path(path_type=Path))
-@INIT_OPTION
-@GOAL_OPTION
+@cell_command("simulate")
 @SCENE_OVERRIDE
 @click.option("--plan", "plan_file", type=click.Path(path_type=Path),
               help="Run this plan (plan.txt or plan.json) instead of planning.")
@@ -203,10 +201,7 @@ MONITOR_FILES = ("report.json", "report.txt", "report.html")
 MONITOR_EXIT = {"goal-reached": 0, "timeout": 4, "error": 5}
 
 
-@click.command("monitor")
-@click.argument("paths", nargs=-1, type=click.Path(path_type=Path))
-@INIT_OPTION
-@GOAL_OPTION
+@cell_command("monitor")
 @click.option("--scenes", "scenes_dir", type=click.Path(path_type=Path),
               help="Folder of snapshots in order: the initial one, then one after each step.")
 @click.option("--twin", "twin", type=click.Choice(TWINS), is_flag=False,

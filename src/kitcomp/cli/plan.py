@@ -12,12 +12,11 @@ import click
 
 from kitcomp.cli.common import (
     EXPLAIN_INIT_OPTION,
-    GOAL_OPTION,
-    INIT_OPTION,
     JSON_OPTION,
     PLAN_EXIT,
     TRUST_OPTION,
     Seconds,
+    cell_command,
     echo_json,
     origin_lines,
     reported,
@@ -37,10 +36,7 @@ if TYPE_CHECKING:
     from kitcomp.planning.justify import Link
 
 
-@click.command("plan")
-@click.argument("paths", nargs=-1, type=click.Path(path_type=Path))
-@INIT_OPTION
-@GOAL_OPTION
+@cell_command("plan")
 @click.option("--domain", "domain_file", type=click.Path(path_type=Path),
               help="Plan this PDDL domain (with --problem) instead of ontologies.")
 @click.option("--problem", "problem_file", type=click.Path(path_type=Path),

@@ -11,11 +11,10 @@ from typing import TYPE_CHECKING, Any
 import click
 
 from kitcomp.cli.common import (
-    GOAL_OPTION,
-    INIT_OPTION,
     JSON_OPTION,
     SCENE_OVERRIDE,
     TRUST_OPTION,
+    cell_command,
     command_cell,
     echo_json,
     reported,
@@ -241,10 +240,7 @@ def _flat(record: StepRecord, scene: Scene, cell: Cell, phase: str) -> tuple[lis
         return [], e.message()
 
 
-@click.command("render")
-@click.argument("paths", nargs=-1, type=click.Path(path_type=Path))
-@INIT_OPTION
-@GOAL_OPTION
+@cell_command("render")
 @SCENE_OVERRIDE
 @click.option("--highlight", multiple=True, metavar="OBJECT",
               help="Draw this object in colour and name it (repeatable).")
