@@ -14,7 +14,7 @@ SRC = Path(__file__).resolve().parents[1] / "src"
 MAX_LINES = 450
 #: Layers, lowest first: a module may import its own layer and the ones below.
 LAYERS = (
-    ("errors", "resources", "progress", "fileio"),
+    ("errors", "resources", "progress", "fileio", "kept"),
     ("model", "geometry"),
     ("loaders", "pddl"),
     ("planning", "perception"),

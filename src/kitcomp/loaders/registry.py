@@ -13,7 +13,7 @@ import importlib
 from pathlib import Path
 
 from kitcomp.loaders.depth import check_depth
-from kitcomp.loaders.graph import Graph
+from kitcomp.loaders.graph import Graph, Triple
 from kitcomp.loaders.sniff import check_xml_safety, detect, read_text
 
 # syntax -> (module, function, syntax it produces); absent: parsed as it is.
@@ -46,6 +46,18 @@ def read_graph(path: Path, blank_prefix: str = "b") -> Graph:
         from kitcomp.loaders.turtle import check_ntriples
 
         check_ntriples(data, source)
+    from kitcomp.loaders import kept
+
+    found = kept.kept(data, syntax, blank_prefix)
+    if found is not None:
+        return Graph(found, source)
+    triples = _parse(data, syntax, source, blank_prefix)
+    kept.keep(data, syntax, blank_prefix, triples)
+    return Graph(triples, source)
+
+
+def _parse(data: bytes, syntax: str, source: str, blank_prefix: str) -> list[Triple]:
+    """The triples of `data`, converted first when its syntax is one owlready2 does not read."""
     written_as = None
     if syntax in _CONVERTERS:
         module, function, syntax_out = _CONVERTERS[syntax]
@@ -54,7 +66,7 @@ def read_graph(path: Path, blank_prefix: str = "b") -> Graph:
         written_as, syntax = _WRITTEN_AS[syntax], syntax_out
     from kitcomp.loaders import owlready
 
-    return Graph(owlready.parse(data, syntax, source, blank_prefix, written_as), source)
+    return owlready.parse(data, syntax, source, blank_prefix, written_as)
 
 
 def syntax_of(path: Path) -> str:

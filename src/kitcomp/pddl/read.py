@@ -18,14 +18,17 @@ against what its domain declares (kitcomp.pddl.declared): an error names the lin
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import os
+import pickle
 import re
 import threading
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+from kitcomp import kept
 from kitcomp.errors import LoadError
 from kitcomp.model import (
     Action,
@@ -109,10 +112,30 @@ def _parse_message(error: Exception) -> str:
     return f"{place}not PDDL kitcomp can read: {reason}"
 
 
+#: kitcomp's modules and the libraries whose code decides the model of a PDDL text.
+_CODE = (("kept.py", "pddl/*.py", "model/*.py"), ("pddl", "lark"))
+
+
 def read_pddl(domain_text: str, problem_text: str, *, domain_where: str = "domain.pddl",
               problem_where: str = "problem.pddl") -> Compiled:
     """The model of a PDDL domain and problem; LoadError (file, line, what) when they cannot be
-    read or use a construct outside the subset."""
+    read or use a construct outside the subset. A text read before is not parsed again: its
+    model is kept (kitcomp.kept; the parser's imports alone take a fifth of a second)."""
+    key = kept.key_of(kept.code_of(*_CODE), domain_text, problem_text, domain_where,
+                      problem_where)
+    found = kept.kept("pddl", key)
+    if found is not None:
+        with contextlib.suppress(Exception):  # damaged, or of other code: read the text
+            model = pickle.loads(found)
+            if isinstance(model, Compiled):
+                return model
+    model = _read_pddl(domain_text, problem_text, domain_where, problem_where)
+    kept.keep("pddl", key, pickle.dumps(model, protocol=pickle.HIGHEST_PROTOCOL))
+    return model
+
+
+def _read_pddl(domain_text: str, problem_text: str, domain_where: str,
+               problem_where: str) -> Compiled:
     domain_text, problem_text = normal_case(domain_text), normal_case(problem_text)
     domain = _domain(_parse(_parser("domain"), domain_text, domain_where), domain_text,
                      domain_where)
