@@ -141,7 +141,9 @@ def spatial_facts(ev: Evaluator) -> tuple[list[Atom], int]:
         if len(cands) == 1:
             looked += len(cands[0])
         else:
-            looked += len(cands[0]) * len(cands[1]) - len(np.intersect1d(cands[0], cands[1]))
+            # positions are unique: those in both are the bindings of an object to itself
+            # (isin, not intersect1d, which imports numpy.ma: 10 ms of a small cell's plan)
+            looked += len(cands[0]) * len(cands[1]) - int(np.isin(cands[0], cands[1]).sum())
     return sorted(ev.true_atoms(requests)), looked
 
 
