@@ -9,23 +9,61 @@ away (a closed pipe, as a shell reports a tool that SIGPIPE ended).
 
 from __future__ import annotations
 
+import importlib
+from collections.abc import Iterator, MutableMapping
 from typing import Any
 
 import click
 
 from kitcomp.cli.common import Main
-from kitcomp.cli.compile import compile_command
-from kitcomp.cli.execute import commands_command, monitor_command, simulate_command
 from kitcomp.cli.feedback import verbosity_options
-from kitcomp.cli.perceive import check_predicates_command, relations_command
-from kitcomp.cli.plan import plan_command
-from kitcomp.cli.tools import (
-    check_models_command,
-    convert_command,
-    example_command,
-    generate_command,
-)
-from kitcomp.cli.twins import render_command
+
+#: Each command's module and function: a command's module is imported when it runs or its help
+#: is shown, so that `kitcomp plan` imports no other command's code (nor what only that needs).
+COMMANDS = {
+    "check-models": ("kitcomp.cli.tools", "check_models_command"),
+    "check-predicates": ("kitcomp.cli.perceive", "check_predicates_command"),
+    "commands": ("kitcomp.cli.execute", "commands_command"),
+    "compile": ("kitcomp.cli.compile", "compile_command"),
+    "convert": ("kitcomp.cli.tools", "convert_command"),
+    "example": ("kitcomp.cli.tools", "example_command"),
+    "generate": ("kitcomp.cli.tools", "generate_command"),
+    "monitor": ("kitcomp.cli.execute", "monitor_command"),
+    "plan": ("kitcomp.cli.plan", "plan_command"),
+    "relations": ("kitcomp.cli.perceive", "relations_command"),
+    "render": ("kitcomp.cli.twins", "render_command"),
+    "simulate": ("kitcomp.cli.execute", "simulate_command"),
+}
+
+
+class _Commands(MutableMapping[str, click.Command]):
+    """The group's commands by name, each imported (and given -q, -v and --progress) when it is
+    first looked up."""
+
+    def __init__(self) -> None:
+        self._loaded: dict[str, click.Command] = {}
+
+    def __getitem__(self, name: str) -> click.Command:
+        if name not in self._loaded:
+            if name not in COMMANDS:
+                raise KeyError(name)
+            module, function = COMMANDS[name]
+            command: click.Command = getattr(importlib.import_module(module), function)
+            command.params.extend(verbosity_options())
+            self._loaded[name] = command
+        return self._loaded[name]
+
+    def __setitem__(self, name: str, command: click.Command) -> None:
+        self._loaded[name] = command
+
+    def __delitem__(self, name: str) -> None:
+        raise TypeError("kitcomp's commands are fixed")
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(sorted(set(COMMANDS) | set(self._loaded)))
+
+    def __len__(self) -> int:
+        return len(set(COMMANDS) | set(self._loaded))
 
 
 class _Kitcomp(Main):
@@ -40,17 +78,11 @@ class _Kitcomp(Main):
         formatter.write(f"  {data_dir('docs')}\n")  # whole, however long: to be copied
 
 
-@click.group("kitcomp", cls=_Kitcomp,
+@click.group("kitcomp", cls=_Kitcomp, commands=_Commands(),
              context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(package_name="kitcomp")
 def main() -> None:
     """Knowledge-driven robot kitting: ontologies → PDDL → plan → robot commands."""
 
 
-for _command in (compile_command, plan_command, simulate_command, monitor_command,
-                 generate_command, check_predicates_command, relations_command,
-                 commands_command, check_models_command, convert_command, example_command,
-                 render_command):
-    _command.params.extend(verbosity_options())
-    main.add_command(_command)
 main.params.extend(verbosity_options())
