@@ -101,3 +101,40 @@ def test_a_pddl_text_read_again_gives_the_same_model(cache: Path) -> None:
     with pytest.raises(LoadError, match=r"problem\.pddl"):
         read_pddl(texts[0], texts[1].replace("(:init", "(:init (no-such-predicate)", 1))
     assert len(list(folder.iterdir())) == 1
+
+
+SCENE_CHECK = """
+import sys
+from kitcomp.errors import LoadError
+from kitcomp.loaders.scene import read_scene
+try:
+    read_scene(sys.argv[1])
+except LoadError as e:
+    print(e.message())
+"""
+
+
+def test_the_scene_schemas_compiled_check_refuses_the_same_whether_kept_or_not(
+        cache: Path, tmp_path: Path) -> None:
+    import json
+    import os
+    import subprocess
+    import sys
+
+    doc = json.loads((EXAMPLE / "scenes" / "00-initial.json").read_text())
+    doc["objects"][0]["shape"] = {"box": {"length": -1, "width": 1, "height": 1}}
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(doc))
+    env = dict(os.environ, KITCOMP_CACHE=str(cache.parent))
+
+    def said() -> str:
+        return subprocess.run([sys.executable, "-c", SCENE_CHECK, str(bad)], env=env,
+                              capture_output=True, text=True, check=True).stdout
+
+    first = said()
+    assert "length" in first, first
+    kept_files = list((cache.parent / "schema-code").iterdir())
+    assert len(kept_files) == 1
+    assert said() == first
+    kept_files[0].write_bytes(b"\xe3damaged")
+    assert said() == first

@@ -15,8 +15,11 @@ from __future__ import annotations
 import difflib
 import functools
 import importlib
+import importlib.util
 import json
+import marshal
 import math
+import types
 from collections.abc import Callable, Iterator, Set
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,6 +28,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from kitcomp import kept
 from kitcomp.errors import LoadError, ModelError
 from kitcomp.geometry.pose import GeometryError, Pose, matrix_to_tuple
 from kitcomp.geometry.shapes import Box, Cylinder, Mesh, Shape
@@ -183,10 +187,31 @@ def _schema() -> Any:
 @functools.cache
 def _fast_check() -> Callable[[Any], Any]:
     """The schema compiled to Python (fastjsonschema): about 50 times faster than jsonschema on
-    a 10,000-object scene, so a valid scene is checked by it alone."""
-    fastjsonschema = importlib.import_module("fastjsonschema")  # imported on first use
-    check: Callable[[Any], Any] = fastjsonschema.compile(_schema())
+    a 10,000-object scene, so a valid scene is checked by it alone. The compiled code is kept
+    (kitcomp.kept, under the schema, fastjsonschema's files and Python's bytecode version):
+    making it takes 50 ms of a small cell's plan, running what was kept half a millisecond."""
+    key = kept.key_of(kept.code_of((), ("fastjsonschema",)), importlib.util.MAGIC_NUMBER,
+                      (data_dir("schemas") / SCHEMA_FILE).read_bytes())
+    name, code = _kept_code(kept.kept("schema-code", key))
+    if code is None:
+        text = importlib.import_module("fastjsonschema").compile_to_code(_schema())
+        name = text.split("\ndef ", 1)[1].split("(", 1)[0]  # the root's function comes first
+        code = compile(text, f"<{SCHEMA_FILE}, compiled by fastjsonschema>", "exec")
+        kept.keep("schema-code", key, marshal.dumps((name, code)))
+    scope: dict[str, Any] = {}
+    exec(code, scope)  # the validator's functions (it imports fastjsonschema's exceptions)
+    check: Callable[[Any], Any] = scope[name]
     return check
+
+
+def _kept_code(found: bytes | None) -> tuple[str, types.CodeType | None]:
+    """The validator's name and code kept, or ("", None) when none is (or it is damaged)."""
+    try:
+        name, code = marshal.loads(found)  # type: ignore[arg-type]
+    except (EOFError, ValueError, TypeError):
+        return "", None
+    return (name, code) if isinstance(name, str) and isinstance(code, types.CodeType) else \
+        ("", None)
 
 
 @functools.cache
