@@ -18,22 +18,13 @@ import click
 from kitcomp.cli.common import Main
 from kitcomp.cli.feedback import verbosity_options
 
-#: Each command's module and function: a command's module is imported when it runs or its help
-#: is shown, so that `kitcomp plan` imports no other command's code (nor what only that needs).
-COMMANDS = {
-    "check-models": ("kitcomp.cli.tools", "check_models_command"),
-    "check-predicates": ("kitcomp.cli.perceive", "check_predicates_command"),
-    "commands": ("kitcomp.cli.execute", "commands_command"),
-    "compile": ("kitcomp.cli.compile", "compile_command"),
-    "convert": ("kitcomp.cli.tools", "convert_command"),
-    "example": ("kitcomp.cli.tools", "example_command"),
-    "generate": ("kitcomp.cli.tools", "generate_command"),
-    "monitor": ("kitcomp.cli.execute", "monitor_command"),
-    "plan": ("kitcomp.cli.plan", "plan_command"),
-    "relations": ("kitcomp.cli.perceive", "relations_command"),
-    "render": ("kitcomp.cli.twins", "render_command"),
-    "simulate": ("kitcomp.cli.execute", "simulate_command"),
-}
+#: Each command's module (its function is `<name>_command`): a command's module is imported when
+#: it runs or its help is shown, so that `kitcomp plan` imports no other command's code.
+_MODULES = {"compile": ("compile",), "execute": ("commands", "monitor", "simulate"),
+            "perceive": ("check-predicates", "relations"), "plan": ("plan",),
+            "tools": ("check-models", "convert", "example", "generate"), "twins": ("render",)}
+COMMANDS = {name: f"kitcomp.cli.{module}" for module, names in _MODULES.items()
+            for name in names}
 
 
 class _Commands(MutableMapping[str, click.Command]):
@@ -47,8 +38,8 @@ class _Commands(MutableMapping[str, click.Command]):
         if name not in self._loaded:
             if name not in COMMANDS:
                 raise KeyError(name)
-            module, function = COMMANDS[name]
-            command: click.Command = getattr(importlib.import_module(module), function)
+            command: click.Command = getattr(importlib.import_module(COMMANDS[name]),
+                                             f"{name.replace('-', '_')}_command")
             command.params.extend(verbosity_options())
             self._loaded[name] = command
         return self._loaded[name]
