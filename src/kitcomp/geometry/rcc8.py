@@ -36,6 +36,7 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from enum import IntEnum
 from types import MappingProxyType
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -237,6 +238,23 @@ def _run(jobs: list[_Job], work: Callable[[list[_Job]], None], entries: int) -> 
             result.result()
 
 
+def _table(na: int, nb: int, dtype: type[np.generic],
+           block: Callable[[int, slice, NDArray[Any], _Scratch], None]) -> NDArray[Any]:
+    """An (na, nb, 3) table of `dtype` filled block by block: `block(axis, rows, out, scratch)`
+    writes rows `rows` of a against all of b along `axis` into `out` (in threads when large).
+    The result is a view of an axis-major buffer."""
+    buf = np.empty((3, na, nb), dtype=dtype)
+
+    def work(share: list[_Job]) -> None:
+        scratch = _Scratch(max((j.r1 - j.r0 for j in share), default=0), nb)
+        for j in share:
+            r = slice(j.r0, j.r1)
+            block(j.axis, r, buf[j.axis, r], scratch)
+
+    _run(_jobs(na, nb), work, 3 * na * nb)
+    return buf.transpose(1, 2, 0)
+
+
 class _Scratch:
     """Temporaries of one worker, reused across its blocks."""
 
@@ -287,18 +305,11 @@ def relations_between(lo_a: ArrayLike, hi_a: ArrayLike, lo_b: ArrayLike, hi_b: A
     t = _check_tol(tol)
     al, ah = _axis_major(lo_a, hi_a, "a")
     bl, bh = _axis_major(lo_b, hi_b, "b")
-    na, nb = al.shape[1], bl.shape[1]
-    buf = np.empty((3, na, nb), dtype=np.int8)
-    jobs = _jobs(na, nb)
 
-    def work(share: list[_Job]) -> None:
-        scratch = _Scratch(max((j.r1 - j.r0 for j in share), default=0), nb)
-        for j in share:
-            k, r = j.axis, slice(j.r0, j.r1)
-            _relation_block(al[k, r, None], ah[k, r, None], bl[k], bh[k], t, buf[k, r], scratch)
+    def block(k: int, r: slice, out: NDArray[Any], scratch: _Scratch) -> None:
+        _relation_block(al[k, r, None], ah[k, r, None], bl[k], bh[k], t, out, scratch)
 
-    _run(jobs, work, 3 * na * nb)
-    return buf.transpose(1, 2, 0)
+    return _table(al.shape[1], bl.shape[1], np.int8, block)
 
 
 def relations(lo: ArrayLike, hi: ArrayLike, tol: float) -> Int8Table:
@@ -313,23 +324,16 @@ def directions_between(lo_a: ArrayLike, hi_a: ArrayLike, lo_b: ArrayLike, hi_b: 
     al, ah = _axis_major(lo_a, hi_a, "a")
     bl, bh = _axis_major(lo_b, hi_b, "b")
     ca, cb = (al + ah) / 2.0, (bl + bh) / 2.0
-    na, nb = ca.shape[1], cb.shape[1]
-    buf = np.empty((3, na, nb), dtype=np.int8)
 
-    def work(share: list[_Job]) -> None:
-        scratch = _Scratch(max((j.r1 - j.r0 for j in share), default=0), nb)
-        for j in share:
-            k, r = j.axis, slice(j.r0, j.r1)
-            f1, _, b, _ = scratch.view(j.r1 - j.r0)
-            out = buf[k, r]
-            np.subtract(ca[k, r, None], cb[k], out=f1)
-            np.greater(f1, t, out=b)
-            np.copyto(out, b.view(np.int8))
-            np.less(f1, -t, out=b)
-            np.subtract(out, b.view(np.int8), out=out)
+    def block(k: int, r: slice, out: NDArray[Any], scratch: _Scratch) -> None:
+        f1, _, b, _ = scratch.view(out.shape[0])
+        np.subtract(ca[k, r, None], cb[k], out=f1)
+        np.greater(f1, t, out=b)
+        np.copyto(out, b.view(np.int8))
+        np.less(f1, -t, out=b)
+        np.subtract(out, b.view(np.int8), out=out)
 
-    _run(_jobs(na, nb), work, 3 * na * nb)
-    return buf.transpose(1, 2, 0)
+    return _table(ca.shape[1], cb.shape[1], np.int8, block)
 
 
 def directions(lo: ArrayLike, hi: ArrayLike, tol: float) -> Int8Table:
@@ -342,20 +346,14 @@ def gaps_between(lo_a: ArrayLike, hi_a: ArrayLike, lo_b: ArrayLike,
     """Signed separations (Na, Nb, 3): positive = gap, negative = length of the overlap."""
     al, ah = _axis_major(lo_a, hi_a, "a")
     bl, bh = _axis_major(lo_b, hi_b, "b")
-    na, nb = al.shape[1], bl.shape[1]
-    buf = np.empty((3, na, nb), dtype=np.float64)
 
-    def work(share: list[_Job]) -> None:
-        scratch = _Scratch(max((j.r1 - j.r0 for j in share), default=0), nb)
-        for j in share:
-            k, r = j.axis, slice(j.r0, j.r1)
-            _, f2, _, _ = scratch.view(j.r1 - j.r0)
-            np.maximum(al[k, r, None], bl[k], out=buf[k, r])
-            np.minimum(ah[k, r, None], bh[k], out=f2)
-            np.subtract(buf[k, r], f2, out=buf[k, r])
+    def block(k: int, r: slice, out: NDArray[Any], scratch: _Scratch) -> None:
+        _, f2, _, _ = scratch.view(out.shape[0])
+        np.maximum(al[k, r, None], bl[k], out=out)
+        np.minimum(ah[k, r, None], bh[k], out=f2)
+        np.subtract(out, f2, out=out)
 
-    _run(_jobs(na, nb), work, 3 * na * nb)
-    return buf.transpose(1, 2, 0)
+    return _table(al.shape[1], bl.shape[1], np.float64, block)
 
 
 def gaps(lo: ArrayLike, hi: ArrayLike) -> NDArray[np.float64]:
