@@ -265,9 +265,15 @@ def test_shipped_failure_modes_cover_the_seed(knowledge: Knowledge) -> None:
 ])
 def test_a_remedy_step_that_is_no_instance_of_its_action_is_refused(
         remedy: str, said: str, tmp_path: Path, runner: CliRunner) -> None:
+    stderr = _refused_with_fmea(runner, tmp_path, ">put-part ?robot ?part ?kit ?worktable "
+                                "?partstray</fmea:hasFailure", f">{remedy}</fmea:hasFailure")
+    assert said in stderr, stderr
+
+
+def _refused_with_fmea(runner: CliRunner, tmp_path: Path, old: str, new: str) -> str:
+    """check-predicates with fmea.owl's first `old` written `new`: refused, naming the file."""
     text = (ONTOLOGIES / "fmea.owl").read_text()
-    broken = text.replace(">put-part ?robot ?part ?kit ?worktable ?partstray</fmea:hasFailure",
-                          f">{remedy}</fmea:hasFailure", 1)
+    broken = text.replace(old, new, 1)
     assert broken != text
     (tmp_path / "fmea.owl").write_text(broken)
     result = runner.invoke(main, [
@@ -275,7 +281,8 @@ def test_a_remedy_step_that_is_no_instance_of_its_action_is_refused(
         "--ontology", str(ONTOLOGIES / "kitting.owl"), "--ontology", str(ONTOLOGIES / "soap.owl"),
         "--ontology", str(tmp_path / "fmea.owl")])
     assert result.exit_code == 2
-    assert "fmea.owl" in result.stderr and said in result.stderr, result.stderr
+    assert "fmea.owl" in result.stderr, result.stderr
+    return result.stderr
 
 
 @pytest.mark.parametrize(("rating", "said"), [
@@ -288,14 +295,6 @@ def test_a_remedy_step_that_is_no_instance_of_its_action_is_refused(
 ])
 def test_bad_failure_mode_rating_is_refused(rating: str, said: str, tmp_path: Path,
                                             runner: CliRunner) -> None:
-    text = (ONTOLOGIES / "fmea.owl").read_text()
-    broken = text.replace(">8</fmea:hasFailureMode_Severity>",
-                          f">{rating}</fmea:hasFailureMode_Severity>", 1)
-    assert broken != text
-    (tmp_path / "fmea.owl").write_text(broken)
-    result = runner.invoke(main, [
-        "check-predicates", str(SCENES / "00-initial.json"),
-        "--ontology", str(ONTOLOGIES / "kitting.owl"), "--ontology", str(ONTOLOGIES / "soap.owl"),
-        "--ontology", str(tmp_path / "fmea.owl")])
-    assert result.exit_code == 2
-    assert "fmea.owl" in result.stderr and said in result.stderr, result.stderr
+    stderr = _refused_with_fmea(runner, tmp_path, ">8</fmea:hasFailureMode_Severity>",
+                                f">{rating}</fmea:hasFailureMode_Severity>")
+    assert said in stderr, stderr
