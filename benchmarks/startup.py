@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
 import subprocess
 import sys
@@ -121,6 +122,7 @@ def main(argv: list[str] | None = None) -> None:
     replan_head = ["| cell | first plan in the process (s) | each re-plan (s) | ENHSP alone, "
                    "`java -jar` (s) | re-plan / ENHSP | `kitcomp plan`, a new process (s) |",
                    "|---|---:|---:|---:|---:|---:|"]
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else None
     with tempfile.TemporaryDirectory() as tmp:
         cells = _cells(Path(tmp))
         plan_rows = _plan_rows(cells, Path(tmp), args.runs)
@@ -130,7 +132,9 @@ def main(argv: list[str] | None = None) -> None:
     lines = [
         "# Start-up benchmark",
         "",
-        f"Machine: {platform.machine()}, Python {platform.python_version()}; "
+        f"Machine: {platform.machine()}, {os.cpu_count()} CPU(s), Python "
+        f"{platform.python_version()}"
+        + (f", load average {load:.1f} at the start" if load is not None else "") + "; "
         f"`python -m benchmarks.startup`. Medians of {args.runs} runs, kitcomp and ENHSP "
         "alternating, each a new process. *kitcomp plan*: `kitcomp plan CELL -q` (read the OWL "
         "files, compile, plan the lifted formulation, bind, validate). *ENHSP alone*: ENHSP on "
