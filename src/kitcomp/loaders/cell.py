@@ -140,20 +140,28 @@ def _knowledge_of(files: list[tuple[Path, Graph]], companion: Path | None) -> On
     graphs = [g for _, g in files]
     graph = merge(graphs, ", ".join(paths))
     if nist.dialect_of(graph) is Dialect.NIST:
-        schema = read_schema(graph, nist.KITTING_ROOTS, Dialect.NIST)
-        mapping = read_primitive_map(data_dir("ontologies") / NIST_PRIMITIVES)
-        repertoire = Repertoire(_shipped_kinds(), mapping.containers,
-                                f"{mapping.source}, {data_dir('ontologies') / SOAP_FILE}")
-        domain = with_primitives(nist.read_domain(schema), graph, mapping, repertoire)
-        knowledge = Knowledge(domain, nist.read_spatial(schema, domain), _classes(schema),
-                              dialect=Dialect.NIST, repertoire=repertoire)
-        return Ontologies(schema, knowledge, paths)
+        return _nist_knowledge(graph, paths)
     schema = read_schema(graph)
     repertoire = Repertoire(read_kinds(graph), read_containers(graph), graph.source)
     domain = read_domain(schema, _label(graphs, DEFAULT_DOMAIN, v.ACTION), repertoire)
     knowledge = Knowledge(domain, read_spatial(schema), _classes(schema),
                           _failure_modes(schema, domain, companion), repertoire=repertoire)
     return Ontologies(schema, knowledge, paths, _named_rules(files))
+
+
+def _nist_knowledge(graph: Graph, paths: tuple[str, ...]) -> Ontologies:
+    """The knowledge of NIST's SOAP dialect (its readers are imported for it alone)."""
+    from kitcomp.loaders.nist.domain import read_domain as read_nist_domain
+    from kitcomp.loaders.nist.spatial import read_spatial as read_nist_spatial
+
+    schema = read_schema(graph, nist.KITTING_ROOTS, Dialect.NIST)
+    mapping = read_primitive_map(data_dir("ontologies") / NIST_PRIMITIVES)
+    repertoire = Repertoire(_shipped_kinds(), mapping.containers,
+                            f"{mapping.source}, {data_dir('ontologies') / SOAP_FILE}")
+    domain = with_primitives(read_nist_domain(schema), graph, mapping, repertoire)
+    knowledge = Knowledge(domain, read_nist_spatial(schema, domain), _classes(schema),
+                          dialect=Dialect.NIST, repertoire=repertoire)
+    return Ontologies(schema, knowledge, paths)
 
 
 def _failure_modes(schema: Schema, domain: Domain,

@@ -1,6 +1,7 @@
 """NIST's SOAP dialect (usnistgov/el-robotics-core: soapClasses.owl, soapInstances.owl), read
 into the same typed model as kitcomp's own dialect. Which dialect a set of files is in is told by
-the namespaces present (`dialect_of`); no flag is needed."""
+the namespaces present (`dialect_of`); no flag is needed. Its readers (domain, spatial, xml) are
+imported where a cell in that dialect is read: a cell in kitcomp's own dialect loads none."""
 
 from __future__ import annotations
 
@@ -8,11 +9,9 @@ from kitcomp.errors import ModelError
 from kitcomp.loaders import vocab as v
 from kitcomp.loaders.graph import Graph
 from kitcomp.loaders.nist import vocab as n
-from kitcomp.loaders.nist.domain import read_domain
-from kitcomp.loaders.nist.spatial import read_spatial
 from kitcomp.model.knowledge import Dialect
 
-__all__ = ["KITTING_ROOTS", "dialect_of", "read_domain", "read_spatial"]
+__all__ = ["KITTING_ROOTS", "dialect_of"]
 
 KITTING_ROOTS = n.KITTING_ROOTS
 
