@@ -138,3 +138,12 @@ def test_the_scene_schemas_compiled_check_refuses_the_same_whether_kept_or_not(
     assert said() == first
     kept_files[0].write_bytes(b"\xe3damaged")
     assert said() == first
+
+
+def test_nothing_larger_than_max_bytes_is_kept(cache: Path,
+                                                monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr("kitcomp.kept.MAX_BYTES", 100)
+    kept.keep(b"<big/>", "rdfxml", "b.", [("s", "p", "o" * 200)])
+    kept.keep(b"<small/>", "rdfxml", "b.", [("s", "p", "o")])
+    assert kept.kept(b"<big/>", "rdfxml", "b.") is None
+    assert kept.kept(b"<small/>", "rdfxml", "b.") == [("s", "p", "o")]

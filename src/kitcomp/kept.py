@@ -6,7 +6,8 @@ What is kept is a pure function of its key: the text it was made from, and the c
 (the source files of kitcomp's modules that decide it, and the installed files of the libraries
 they call), so code that changed never reads what other code kept. Only what was made without an
 error is kept; a file is written whole or not at all, and one that cannot be read back is made
-again. At most MAX_KEPT files of each kind; the oldest go first.
+again. At most MAX_KEPT files of each kind (the oldest go first), none larger than MAX_BYTES: what
+is kept serves start-up, which counts on small cells.
 """
 
 from __future__ import annotations
@@ -21,7 +22,8 @@ from pathlib import Path
 
 from kitcomp.resources import cache_folder
 
-MAX_KEPT = 256
+MAX_KEPT = 64
+MAX_BYTES = 2 << 20
 _PACKAGE = Path(__file__).parent
 
 
@@ -72,7 +74,7 @@ def kept(kind: str, key: str) -> bytes | None:
 def keep(kind: str, key: str, data: bytes) -> None:
     """Keep `data` of `kind` under `key` (nothing when there is no folder to write)."""
     path = _file(kind, key)
-    if path is None:
+    if path is None or len(data) > MAX_BYTES:
         return
     made = path.with_name(f"{path.name}.{os.getpid()}.{threading.get_ident()}.tmp")
     try:
