@@ -147,3 +147,10 @@ def test_nothing_larger_than_max_bytes_is_kept(cache: Path,
     kept.keep(b"<small/>", "rdfxml", "b.", [("s", "p", "o")])
     assert kept.kept(b"<big/>", "rdfxml", "b.") is None
     assert kept.kept(b"<small/>", "rdfxml", "b.") == [("s", "p", "o")]
+
+
+def test_what_is_made_from_a_large_text_is_not_kept(cache: Path,
+                                                     monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr("kitcomp.kept.MAX_TEXT", 1000)
+    read_graph(EXAMPLE / "goal.owl")  # 9 kB
+    assert not cache.exists() or not list(cache.iterdir())

@@ -6,8 +6,8 @@ What is kept is a pure function of its key: the text it was made from, and the c
 (the source files of kitcomp's modules that decide it, and the installed files of the libraries
 they call), so code that changed never reads what other code kept. Only what was made without an
 error is kept; a file is written whole or not at all, and one that cannot be read back is made
-again. At most MAX_KEPT files of each kind (the oldest go first), none larger than MAX_BYTES: what
-is kept serves start-up, which counts on small cells.
+again. At most MAX_KEPT files of each kind (the oldest go first), none larger than MAX_BYTES nor
+made from a text larger than MAX_TEXT: what is kept serves start-up, which counts on small cells.
 """
 
 from __future__ import annotations
@@ -24,6 +24,8 @@ from kitcomp.resources import cache_folder
 
 MAX_KEPT = 64
 MAX_BYTES = 2 << 20
+#: What is made from a text larger than this is not kept (not worth its encoding's time).
+MAX_TEXT = 1 << 20
 _PACKAGE = Path(__file__).parent
 
 

@@ -130,7 +130,8 @@ def read_pddl(domain_text: str, problem_text: str, *, domain_where: str = "domai
             if isinstance(model, Compiled):
                 return model
     model = _read_pddl(domain_text, problem_text, domain_where, problem_where)
-    kept.keep("pddl", key, pickle.dumps(model, protocol=pickle.HIGHEST_PROTOCOL))
+    if len(domain_text) + len(problem_text) <= kept.MAX_TEXT:
+        kept.keep("pddl", key, pickle.dumps(model, protocol=pickle.HIGHEST_PROTOCOL))
     return model
 
 
