@@ -154,3 +154,12 @@ def test_what_is_made_from_a_large_text_is_not_kept(cache: Path,
     monkeypatch.setattr("kitcomp.kept.MAX_TEXT", 1000)
     read_graph(EXAMPLE / "goal.owl")  # 9 kB
     assert not cache.exists() or not list(cache.iterdir())
+
+
+def test_triples_marshal_cannot_write_are_not_kept(cache: Path) -> None:
+    import datetime
+
+    from kitcomp.loaders.graph import Lit
+
+    kept.keep(b"<x/>", "rdfxml", "b.", [("s", "p", Lit(datetime.date(2026, 1, 1)))])  # type: ignore[arg-type]
+    assert kept.kept(b"<x/>", "rdfxml", "b.") is None

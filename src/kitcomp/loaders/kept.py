@@ -44,7 +44,11 @@ def kept(data: bytes, syntax: str, blank_prefix: str) -> list[Triple] | None:
 def keep(data: bytes, syntax: str, blank_prefix: str, triples: list[Triple]) -> None:
     """Keep the triples read from `data`."""
     key = _key(data, syntax, blank_prefix)
-    if key is not None and len(data) <= store.MAX_TEXT:
-        store.keep("triples", key, marshal.dumps(
-            [(s, p, o if isinstance(o, str) else (o.value, o.datatype, o.lexical))
-             for s, p, o in triples]))
+    if key is None or len(data) > store.MAX_TEXT:
+        return
+    try:
+        encoded = marshal.dumps([(s, p, o if isinstance(o, str) else
+                                  (o.value, o.datatype, o.lexical)) for s, p, o in triples])
+    except ValueError:  # a value marshal does not write: the file is read every time
+        return
+    store.keep("triples", key, encoded)
