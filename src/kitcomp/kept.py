@@ -1,6 +1,7 @@
 """What kitcomp can make again from a file's text, kept in its cache folder (KITCOMP_CACHE;
 `off` keeps nothing) so that the next run reads it back instead of making it: the triples of an
-ontology file (kitcomp.loaders.kept), the model of a PDDL text (kitcomp.pddl.read).
+ontology file (kitcomp.loaders.kept), the model of a PDDL text (kitcomp.pddl.read), the scene
+schema's compiled validator (kitcomp.loaders.scene.json).
 
 What is kept is a pure function of its key: the text it was made from, and the code that made it
 (the source files of kitcomp's modules that decide it, and the installed files of the libraries
