@@ -13,7 +13,7 @@ from kitcomp.loaders import vocab as v
 from kitcomp.loaders.graph import Graph, Lit, local_name
 from kitcomp.loaders.schema import Kind, Schema
 from kitcomp.model import MAX_PREDICATE_ARITY, Atom, Comparison, FunctionTerm
-from kitcomp.model.numbers import Number, exact, shown, unholdable
+from kitcomp.model.numbers import Number, UnplannableNumber, exact, plannable, shown
 
 
 @dataclass(frozen=True)
@@ -114,20 +114,28 @@ def _bind(
     return tuple(names)
 
 
+def _occurrence(schema: Schema, graph: Graph, iri: str, table: dict[str, Binding], role: str,
+                what: str) -> tuple[str, tuple[str, ...]]:
+    """The kind's name and the arguments (bound to the names in `table`) of the predicate or
+    function (`what`) occurrence `iri`."""
+    kinds, target, reference = ((schema.predicates, v.PREDICATE_TARGET, v.PREDICATE_REFERENCE)
+                                if what == "predicate" else
+                                (schema.functions, v.FUNCTION_TARGET, v.FUNCTION_REFERENCE))
+    kind = _kind_of(graph, iri, kinds, what)
+    args = _args(graph, iri, kind, target, reference, what)
+    return kind.name, _bind(schema, graph, iri, kind, args, table, role)
+
+
 def atom(schema: Schema, graph: Graph, iri: str, table: dict[str, Binding], role: str) -> Atom:
     """The predicate occurrence `iri` as an atom over the names in `table`."""
-    kind = _kind_of(graph, iri, schema.predicates, "predicate")
-    args = _args(graph, iri, kind, v.PREDICATE_TARGET, v.PREDICATE_REFERENCE, "predicate")
-    return Atom(kind.name, _bind(schema, graph, iri, kind, args, table, role))
+    return Atom(*_occurrence(schema, graph, iri, table, role, "predicate"))
 
 
 def term(
     schema: Schema, graph: Graph, iri: str, table: dict[str, Binding], role: str
 ) -> FunctionTerm:
     """The function occurrence `iri` as a term over the names in `table`."""
-    kind = _kind_of(graph, iri, schema.functions, "function")
-    args = _args(graph, iri, kind, v.FUNCTION_TARGET, v.FUNCTION_REFERENCE, "function")
-    return FunctionTerm(kind.name, _bind(schema, graph, iri, kind, args, table, role))
+    return FunctionTerm(*_occurrence(schema, graph, iri, table, role, "function"))
 
 
 def comparison(
@@ -195,10 +203,6 @@ def checked_number(value: str | int | float, label: str, at: str) -> Number:
     """`value` as an exact number a planner holds; ModelError at `at` otherwise, naming the
     number as written: `hasFunction_Value '1e400' is beyond the largest number ...`."""
     try:
-        found = exact(value)
-    except ValueError as e:
+        return plannable(value)
+    except UnplannableNumber as e:
         raise ModelError(f"{label} {e}", at) from None
-    wrong = unholdable(found)
-    if wrong:
-        raise ModelError(f"{label} {shown(str(value))} {wrong}", at)
-    return found

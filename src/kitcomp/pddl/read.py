@@ -18,14 +18,17 @@ against what its domain declares (kitcomp.pddl.declared): an error names the lin
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import os
+import pickle
 import re
 import threading
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+from kitcomp import kept
 from kitcomp.errors import LoadError
 from kitcomp.model import (
     Action,
@@ -46,7 +49,7 @@ from kitcomp.model import (
     PredicateDef,
     Problem,
 )
-from kitcomp.model.numbers import Number, exact, shown, unholdable
+from kitcomp.model.numbers import Number, UnplannableNumber, plannable
 from kitcomp.model.soap import condition_key, effect_key
 from kitcomp.pddl.declared import check_domain, check_problem
 from kitcomp.resources import cache_folder
@@ -109,10 +112,31 @@ def _parse_message(error: Exception) -> str:
     return f"{place}not PDDL kitcomp can read: {reason}"
 
 
+#: kitcomp's modules and the libraries whose code decides the model of a PDDL text.
+_CODE = (("kept.py", "pddl/*.py", "model/*.py"), ("pddl", "lark"))
+
+
 def read_pddl(domain_text: str, problem_text: str, *, domain_where: str = "domain.pddl",
               problem_where: str = "problem.pddl") -> Compiled:
     """The model of a PDDL domain and problem; LoadError (file, line, what) when they cannot be
-    read or use a construct outside the subset."""
+    read or use a construct outside the subset. A text read before is not parsed again: its
+    model is kept (kitcomp.kept; the parser's imports alone take a fifth of a second)."""
+    key = kept.key_of(kept.code_of(*_CODE), domain_text, problem_text, domain_where,
+                      problem_where)
+    found = kept.kept("pddl", key)
+    if found is not None:
+        with contextlib.suppress(Exception):  # damaged, or of other code: read the text
+            model = pickle.loads(found)
+            if isinstance(model, Compiled):
+                return model
+    model = _read_pddl(domain_text, problem_text, domain_where, problem_where)
+    if len(domain_text) + len(problem_text) <= kept.MAX_TEXT:
+        kept.keep("pddl", key, pickle.dumps(model, protocol=pickle.HIGHEST_PROTOCOL))
+    return model
+
+
+def _read_pddl(domain_text: str, problem_text: str, domain_where: str,
+               problem_where: str) -> Compiled:
     domain_text, problem_text = normal_case(domain_text), normal_case(problem_text)
     domain = _domain(_parse(_parser("domain"), domain_text, domain_where), domain_text,
                      domain_where)
@@ -272,13 +296,9 @@ def _number(value: Any, where: str) -> Number:
     line = getattr(value, "line", None)
     at = f"line {line}: " if isinstance(line, int) else ""
     try:
-        found = exact(str(value))
-    except ValueError as e:
-        raise _fail(f"{at}{e}", where) from None
-    wrong = unholdable(found)
-    if wrong:
-        raise _fail(f"{at}the number {shown(str(value))} {wrong}", where)
-    return found
+        return plannable(str(value))
+    except UnplannableNumber as e:
+        raise _fail(f"{at}{'the number ' if e.unholdable else ''}{e}", where) from None
 
 
 def _comparator(formula: Any) -> str | None:
