@@ -42,12 +42,14 @@ demo: install check-java
 # check-java first: without Java 17 the planning tests would skip and the run look green.
 # The tests run on every core (pytest-xdist), the ones marked slow first (tests/conftest.py),
 # handed out two at a time so that no core is left with a queue of long ones at the end;
-# test-fast leaves out those marked slow.
+# test-fast leaves out those marked slow. Bytecode is written even where the environment says
+# not to (PYTHONDONTWRITEBYTECODE), so that a second run does not rewrite every test module's
+# asserts again (about 3 s on each core).
 test: install check-java
-	$(BIN)/python -m pytest -n auto --maxschedchunk 2
+	PYTHONDONTWRITEBYTECODE= $(BIN)/python -m pytest -n auto --maxschedchunk 2
 
 test-fast: install check-java
-	$(BIN)/python -m pytest -n auto --maxschedchunk 2 -m "not slow"
+	PYTHONDONTWRITEBYTECODE= $(BIN)/python -m pytest -n auto --maxschedchunk 2 -m "not slow"
 
 # The property test of damaged input with FUZZ_EXAMPLES random examples per file (the suite
 # draws a few fixed ones).

@@ -54,7 +54,7 @@ needs_java = pytest.mark.skipif(JAVA_MISSING is not None, reason=JAVA_MISSING or
 
 
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
-    """The tests marked slow first (each takes seconds to a minute on its own), the rest in
+    """The tests marked slow first (each takes a second to a minute on its own), the rest in
     their order after them: on every core the long ones start at once and the short ones fill
     in around them, so no core is left running one long test at the end (make test)."""
     items.sort(key=lambda item: item.get_closest_marker("slow") is None)

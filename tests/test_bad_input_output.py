@@ -128,6 +128,7 @@ OLD_FILES = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("command", sorted(OLD_FILES))
 def test_every_command_keeps_the_old_set_when_writing_fails(
     command: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch

@@ -72,6 +72,7 @@ def test_a_condition_tying_two_kits_does_not_split(three: Compiled) -> None:
     assert split_goal(one) is None  # a single kit: nothing to split
 
 
+@pytest.mark.slow
 @needs_java
 def test_per_kit_plans_two_sub_problems_and_reuses_the_third(three: Compiled) -> None:
     result = plan(three, strategy="per-kit", validator="both")
@@ -100,6 +101,7 @@ def test_a_faithful_sub_plan_is_reused_with_the_parts_still_in_the_trays(three: 
     assert len(put) == len(set(put)) == 9   # 3 kits of 3 parts
 
 
+@pytest.mark.slow
 @needs_java
 def test_a_failed_sub_problem_falls_back_to_the_whole_problem(three: Compiled) -> None:
     """Kit 1 is to stay on the work table: planned first, it blocks the table for kit 2, whose
@@ -120,6 +122,7 @@ def test_a_failed_sub_problem_falls_back_to_the_whole_problem(three: Compiled) -
     assert not any(s.action == "put-kit" and KITS[0] in s.args for s in result.steps)
 
 
+@pytest.mark.slow
 @needs_java
 def test_strategy_in_json(runner: CliRunner, cell: Path) -> None:
     result = runner.invoke(main, ["plan", str(cell), "--json"])

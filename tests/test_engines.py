@@ -74,6 +74,7 @@ class Broken:
         return replace(found, steps=found.steps[:6] + found.steps[7:])
 
 
+@pytest.mark.slow
 @needs_java
 def test_a_planner_is_one_registry_line_and_its_plan_is_validated(
         monkeypatch: pytest.MonkeyPatch, a2b2c1: Compiled) -> None:
@@ -146,6 +147,7 @@ def test_a_preset_has_one_name_however_it_is_given() -> None:
     assert configure("  -h hadd   -s gbfs ").label == "-h hadd -s gbfs"
 
 
+@pytest.mark.slow
 @needs_java
 def test_a_bounded_search_proves_nothing(a2b2c1: Compiled, tmp_path: Path) -> None:
     """ENHSP says "Problem unsolvable" when its cost bound cuts every plan: kitcomp runs a
@@ -247,6 +249,7 @@ def test_a_planner_started_early_is_used_or_killed(a2b2c1: Compiled,
         assert set(_children()) <= before  # nothing started for a request that cannot be
 
 
+@pytest.mark.slow
 @needs_java
 def test_enhsp_classes_are_loaded_from_an_archive_made_once(
         a2b2c1: Compiled, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:

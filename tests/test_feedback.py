@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
 from click.testing import CliRunner
 
 from kitcomp.cli import main
@@ -48,6 +49,7 @@ def test_check_predicates_says_where_the_picture_went(tmp_path: Path) -> None:
     assert quiet.exit_code == 0 and quiet.stderr == ""
 
 
+@pytest.mark.slow
 @needs_java
 def test_the_monitor_says_where_its_report_went_and_is_quiet_under_q(tmp_path: Path) -> None:
     out = tmp_path / "out"

@@ -127,6 +127,7 @@ def _compile_argv(replaced: Path, damaged_copy: Path, out: Path) -> list[object]
     return ["compile", *ontologies, "--init", init, "--goal", goal, "-o", out]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("file", ONTOLOGY_FILES + CELL_FILES, ids=lambda p: p.name)
 def test_compile_survives_damaged_input(file: Path, worker: Worker, tmp_path: Path) -> None:
     original = file.read_bytes()
@@ -202,6 +203,7 @@ def pddl_files(tmp_path_factory: pytest.TempPathFactory) -> dict[str, bytes]:
             "problem.pddl": emit_problem(model).encode()}
 
 
+@pytest.mark.slow
 @needs_java
 @pytest.mark.parametrize("name", ["domain.pddl", "problem.pddl"])
 def test_plan_survives_damaged_pddl(name: str, pddl_files: dict[str, bytes], worker: Worker,
@@ -256,6 +258,7 @@ def _documents(db: bytes, folder: Path) -> Iterator[tuple[str, int, str]]:
     con.close()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("how", ["documents", "bytes"])
 def test_resume_survives_a_damaged_world_model(how: str, stopped_run: tuple[Path, bytes],
                                                worker: Worker, tmp_path: Path) -> None:

@@ -90,6 +90,7 @@ def test_a_generated_cell_derives_the_problem_its_files_once_stated(tmp_path: Pa
     assert len(problem.goal) == 2 + 2 * 2
 
 
+@pytest.mark.slow
 @needs_java
 def test_a_generated_cell_plans_compiles_to_crcl_and_reaches_the_goal_on_the_twin(
         tmp_path: Path) -> None:

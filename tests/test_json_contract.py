@@ -103,6 +103,7 @@ def test_commands_and_simulate(runner: CliRunner, tmp_path: Path) -> None:
     assert [s["number"] for s in doc["snapshots"]] == [1, 2, 3]
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not JAVA, reason="the planner needs Java")
 def test_plan_and_monitor(runner: CliRunner, tmp_path: Path) -> None:
     doc = _json(runner, ["plan", str(EXAMPLE), "-o", str(tmp_path / "plan")])

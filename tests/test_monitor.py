@@ -24,6 +24,7 @@ def _monitor(runner: CliRunner, scenes: Path, out: Path, *extra: str):
                                 "--plan", str(RUN / "plan.txt"), "-o", str(out), *extra])
 
 
+@pytest.mark.slow
 @needs_java
 def test_dropped_part_is_detected_named_and_recovered(runner: CliRunner, tmp_path: Path) -> None:
     result = _monitor(runner, RUN, tmp_path, "--simulate")
@@ -53,6 +54,7 @@ def test_dropped_part_is_detected_named_and_recovered(runner: CliRunner, tmp_pat
     assert "failure mode part-dropped" in (tmp_path / "report.txt").read_text()
 
 
+@pytest.mark.slow
 @needs_java
 def test_a_run_stops_when_snapshots_run_out_and_resumes(runner: CliRunner, tmp_path: Path) -> None:
     scenes = tmp_path / "scenes"

@@ -74,6 +74,7 @@ def _report(runner: CliRunner, args: list[str]) -> dict[str, object]:
     return report
 
 
+@pytest.mark.slow
 @needs_java
 def test_monitored_reports_are_the_reports_of_fresh_tables(tmp_path: Path,
                                                           monkeypatch: pytest.MonkeyPatch) -> None:

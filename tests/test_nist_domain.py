@@ -192,6 +192,7 @@ BROKEN = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", sorted(BROKEN))
 def test_bad_input_in_nists_dialect_is_one_error_naming_the_iri(case: str,
                                                                 tmp_path: Path) -> None:

@@ -94,6 +94,7 @@ def test_files_are_read_by_kitcomp_even_for_unified_planning_alone(tmp_path: Pat
         model_of(later)
 
 
+@pytest.mark.slow
 @needs_java
 @pytest.mark.parametrize("validator", ["both", "unified-planning"])
 def test_an_undefined_numeric_value_is_validated_by_kitcomp_instead(tmp_path: Path,

@@ -111,6 +111,7 @@ def test_the_whole_program_runs_and_every_step_checks_out(
                   "finished_kit_receiver").holds
 
 
+@pytest.mark.slow
 def test_a_part_released_5_cm_above_its_kit_slot_falls_into_the_kit(
         knowledge: Knowledge, cell: tuple[list[PlanStep], list[ProgramStep]]) -> None:
     steps, program = cell
@@ -134,6 +135,7 @@ def test_a_part_released_5_cm_above_its_kit_slot_falls_into_the_kit(
     assert after.get("part_b_1").ref == "kit_a2b2c1"
 
 
+@pytest.mark.slow
 def test_a_part_released_above_the_table_beside_the_kit_lies_on_the_table(
         knowledge: Knowledge, cell: tuple[list[PlanStep], list[ProgramStep]]) -> None:
     steps, program = cell
@@ -343,6 +345,7 @@ def _near(image: object, anchor: tuple[float, float], wanted: object, radius: in
     return bool(any(wanted(p) for row in patch for p in row))  # type: ignore[operator]
 
 
+@pytest.mark.slow
 def test_a_picture_shows_the_failed_part_highlighted_and_its_place_as_a_ghost(
         knowledge: Knowledge, cell: tuple[list[PlanStep], list[ProgramStep]]) -> None:
     from kitcomp import load_cell

@@ -189,6 +189,7 @@ def big_scene() -> Scene:
                           load_knowledge().class_names())
 
 
+@pytest.mark.slow
 def test_a_thousand_objects_get_as_many_labels_as_fit_and_the_caption_counts_the_rest(
         big_scene: Scene) -> None:
     import matplotlib.pyplot as plt
@@ -206,6 +207,7 @@ def test_a_thousand_objects_get_as_many_labels_as_fit_and_the_caption_counts_the
         plt.close(fig)
 
 
+@pytest.mark.slow
 def test_among_a_thousand_objects_the_checked_ones_are_labelled(big_scene: Scene) -> None:
     import matplotlib.pyplot as plt
 

@@ -190,6 +190,7 @@ def test_tampered_plan_fails_validation(a2b2c1: Compiled, a2b2c1_result: PlanRes
         validate(a2b2c1, [PlanStep("fly", ("robot_1",))], "unified-planning")
 
 
+@pytest.mark.slow
 @needs_java
 def test_unsolvable_goal(a2b2c1: Compiled) -> None:
     """The kit tray must become the kit and stay in its box: no relaxed reason or count says
@@ -230,6 +231,7 @@ def test_unreachable_goal_found_before_search(tmp_path: Path, a2b2c1: Compiled) 
         result.message)
 
 
+@pytest.mark.slow
 @needs_java
 def test_timeout_is_not_unsolvable(tmp_path: Path) -> None:
     model = _generated(tmp_path, 5, 50, 6)  # 300 parts, 6 kits: minutes for ENHSP
@@ -239,6 +241,7 @@ def test_timeout_is_not_unsolvable(tmp_path: Path) -> None:
     assert result.message.startswith("no plan within 1 s")
 
 
+@pytest.mark.slow
 @needs_java
 def test_planner_crash_is_an_error(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
     model = _generated(tmp_path, 5, 50, 2)
@@ -273,6 +276,7 @@ def test_lifted_a2b2c1(a2b2c1: Compiled) -> None:
     assert sorted(puts) == ["part_a_1", "part_a_2", "part_b_1", "part_b_2", "part_c_1"]
 
 
+@pytest.mark.slow
 @needs_java
 def test_lifted_scales(tmp_path: Path) -> None:
     model = _generated(tmp_path, 5, 20, 5)  # 100 parts in 5 kits

@@ -43,6 +43,7 @@ def test_unsolvable_exits_1(runner: CliRunner, example_copy: Path) -> None:
     assert "unsolvable" in result.stderr and "Traceback" not in result.stderr
 
 
+@pytest.mark.slow
 @needs_java
 def test_timeout_exits_4(runner: CliRunner, tmp_path: Path) -> None:
     cell = tmp_path / "cell"

@@ -37,6 +37,7 @@ def test_planning_reports_its_phases_to_the_callable() -> None:
                            ("validating", 0, n), ("validating", n, n)]
 
 
+@pytest.mark.slow
 @needs_java
 def test_planning_per_kit_names_each_kit(runner: CliRunner, tmp_path: Path) -> None:
     cell = tmp_path / "cell"

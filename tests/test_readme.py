@@ -71,6 +71,7 @@ def test_every_kitcomp_line_runs(runner: CliRunner, workdir: Path) -> None:
     assert (workdir / "cell" / "init.owl").is_file()
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not JAVA, reason="the planning snippet needs Java for the planner")
 def test_every_python_snippet_runs_on_its_own(workdir: Path) -> None:
     env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}

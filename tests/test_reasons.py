@@ -165,6 +165,7 @@ def _solvable_cells(tmp_path: Path) -> list[tuple[str, Compiled]]:
     return cells
 
 
+@pytest.mark.slow
 def test_no_reason_for_any_cell_that_has_a_plan(tmp_path: Path) -> None:
     """Every shipped and generated cell has a plan (the planning tests find them): neither it
     nor its lifted (counted) formulation gets a reason."""
@@ -178,6 +179,7 @@ def test_no_reason_for_any_cell_that_has_a_plan(tmp_path: Path) -> None:
             assert lifted is None or way(lifted) is None, f"{name}, lifted"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("counting", [False, True])
 def test_never_a_reason_where_a_search_finds_a_plan(counting: bool) -> None:
     """Random models decided by a complete search: every one with a plan gets no reason, and

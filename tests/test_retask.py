@@ -69,6 +69,7 @@ def _run(args: list[str]) -> str:
     return result.output
 
 
+@pytest.mark.slow
 @needs_java
 @pytest.mark.parametrize("name", ["inspection", "machine-tending"])
 def test_a_shipped_example_plans_compiles_simulates_and_is_monitored(

@@ -54,6 +54,7 @@ def _variant(model: Compiled, rng: random.Random) -> Compiled:
         values=tuple(sorted(values.items())), goal=tuple(goal)))
 
 
+@pytest.mark.slow
 @needs_java
 def test_the_shared_fluent_goal_has_one_verdict(base: Compiled) -> None:
     kits = sorted(o.name for o in base.problem.objects if o.type == "Kit")
@@ -65,6 +66,7 @@ def test_the_shared_fluent_goal_has_one_verdict(base: Compiled) -> None:
     assert "per-kit: not sound, goal condition" in verdicts["per-kit"].message
 
 
+@pytest.mark.slow
 @needs_java
 @pytest.mark.parametrize("seed", range(30))
 def test_scarce_variants_have_one_verdict(base: Compiled, seed: int) -> None:

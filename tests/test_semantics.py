@@ -282,6 +282,7 @@ def _reached(model: Compiled, steps: list[PlanStep], rng: random.Random) -> Comp
     return Compiled(model.domain, replace(model.problem, goal=tuple(goal)))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(CELLS))
 def test_the_empty_plan_and_random_walks_agree(name: str) -> None:
     """Each walk is judged against the cell's goal (which it seldom reaches) and against a goal

@@ -154,6 +154,7 @@ def test_a_recorded_physics_run_stops_waiting_for_the_new_plans_snapshots(
     assert resumed["message"].endswith("of plan 2")
 
 
+@pytest.mark.slow
 @needs_java
 def test_a_stopped_physics_run_resumes_on_a_twin_rebuilt_from_its_last_step(
         planned: tuple[Path, Path], monkeypatch: pytest.MonkeyPatch) -> None:
@@ -242,6 +243,7 @@ def test_twin_options_that_do_not_go_together_are_refused(tmp_path: Path) -> Non
     assert not (tmp_path / "m").exists()
 
 
+@pytest.mark.slow
 def test_render_draws_a_cell_as_a_png(tmp_path: Path) -> None:
     from .conftest import EXAMPLE
 

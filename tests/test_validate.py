@@ -135,6 +135,7 @@ def planned(tmp_path_factory: pytest.TempPathFactory,
     return out
 
 
+@pytest.mark.slow
 def test_agrees_with_unified_planning_on_the_planners_plans(
         planned: list[tuple[str, Compiled, tuple[PlanStep, ...]]]) -> None:
     for label, model, steps in planned:
@@ -198,6 +199,7 @@ def test_comparisons_show_the_values_they_saw(a2b2c1: Compiled) -> None:
             "kit_a2b2c1 part_a_tray) is 2] is false") in why
 
 
+@pytest.mark.slow
 def test_an_undefined_value_makes_its_comparison_false(
         planned: list[tuple[str, Compiled, tuple[PlanStep, ...]]]) -> None:
     """unified-planning refuses a problem whose init leaves a numeric value undefined; kitcomp's
