@@ -52,47 +52,45 @@ def _parse_seconds(path: Path, runs: int = 3) -> tuple[float, float, int]:
     return statistics.median(ours), statistics.median(theirs), count
 
 
-def main() -> None:
+def main(sizes: tuple[tuple[int, int, int], ...] = SIZES, runs: int = RUNS,
+         results: Path = RESULTS) -> None:
     kitcomp = str(Path(sys.executable).with_name("kitcomp"))
     rows = ["| parts | kits | init file | triples (init) | compile, end to end (s) |",
             "|---:|---:|---:|---:|---:|"]
     with tempfile.TemporaryDirectory() as tmp:
-        largest = None
-        for types, per_kit, kits in SIZES:
+        largest, largest_parts = None, 0
+        for types, per_kit, kits in sizes:
             spec = spec_for(types, per_kit, kits)
             cell = Path(tmp) / spec.name
             write_cell(spec, cell)
             from kitcomp.loaders.registry import read_graph
 
             triples = len(read_graph(cell / "init.owl"))
-            seconds = _median_seconds([kitcomp, "compile", str(cell), "-o", str(cell / "out")])
+            seconds = _median_seconds([kitcomp, "compile", str(cell), "-o", str(cell / "out")],
+                                      runs)
             size = (cell / "init.owl").stat().st_size / 1e6
             rows.append(f"| {per_kit * kits:,} | {kits} | {size:.1f} MB | {triples:,} | "
                         f"{seconds:.2f} |")
             print(rows[-1], flush=True)
-            largest = cell
+            largest, largest_parts = cell, per_kit * kits
         assert largest is not None
-        rdf = largest / "init.rdf"
-        import pyhornedowl
-
-        onto = pyhornedowl.open_ontology_from_file(str(largest / "init.owl"), "owx")
-        rdf.write_text(onto.save_to_string("owl"))
-        ours, theirs, count = _parse_seconds(rdf)
+        # `kitcomp generate` writes RDF/XML: the file is parsed as it is
+        ours, theirs, count = _parse_seconds(largest / "init.owl")
     lines = [
         "# Compile benchmark",
         "",
         f"Machine: {platform.machine()}, Python {platform.python_version()}; "
-        f"medians of {RUNS} runs, each a new `kitcomp compile` process.",
+        f"medians of {runs} runs, each a new `kitcomp compile` process.",
         "",
         *rows,
         "",
-        f"Parsing the 10,000-part init file as RDF/XML ({count:,} triples), same run, "
+        f"Parsing the {largest_parts:,}-part init file as RDF/XML ({count:,} triples), same run, "
         f"medians of 3: kitcomp's loader {ours:.2f} s, rdflib {theirs:.2f} s "
         f"(rdflib takes {theirs / ours:.1f} times as long).",
         "",
     ]
-    RESULTS.mkdir(exist_ok=True)
-    (RESULTS / "compile.md").write_text("\n".join(lines))
+    results.mkdir(exist_ok=True)
+    (results / "compile.md").write_text("\n".join(lines))
     print("\n".join(lines))
 
 
