@@ -28,7 +28,7 @@ bound to a member that is in exactly its source local state: binding cannot fail
 from __future__ import annotations
 
 from collections import defaultdict
-from collections.abc import Iterable, Sequence
+from collections.abc import Container, Iterable, Sequence
 from dataclasses import dataclass
 
 from kitcomp.errors import PlanningError
@@ -94,21 +94,28 @@ def _why_not(model: Compiled, cls: str) -> str:
     return ""
 
 
+def member_facts(atoms: Iterable[Atom], members: Container[str]
+                 ) -> dict[str, frozenset[tuple[str, tuple[str, ...]]]]:
+    """The facts among `atoms` of each of `members` that has one, the member written "?" (the
+    same facts up to the member's name are equal)."""
+    found: dict[str, set[tuple[str, tuple[str, ...]]]] = defaultdict(set)
+    for atom in atoms:
+        for arg in atom.args:
+            if arg in members:
+                found[arg].add((atom.predicate, tuple("?" if a == arg else a for a in atom.args)))
+    return {m: frozenset(f) for m, f in found.items()}
+
+
 def groups_of(problem: Problem, members: frozenset[str]) -> dict[str, tuple[str, ...]]:
     """Objects of the classes `members` with the same class and initial facts up to their
     name, not named by the goal: token (first member) -> members."""
     names = [o.name for o in problem.objects if o.type in members]
-    name_set = set(names)
-    facts: dict[str, list[tuple[str, tuple[str, ...]]]] = defaultdict(list)
-    for atom in problem.init:
-        for arg in atom.args:
-            if arg in name_set:
-                facts[arg].append((atom.predicate,
-                                   tuple("?" if a == arg else a for a in atom.args)))
+    facts = member_facts(problem.init, set(names))
     named = {a for g in problem.goal if isinstance(g, Literal) for a in g.atom.args}
     by_signature: dict[tuple[object, ...], list[str]] = defaultdict(list)
     for name in names:
-        signature: tuple[object, ...] = (problem.object_type(name), tuple(sorted(facts[name])))
+        signature: tuple[object, ...] = (problem.object_type(name),
+                                         tuple(sorted(facts.get(name, ()))))
         if name in named:
             signature = (*signature, name)
         by_signature[signature].append(name)

@@ -302,6 +302,7 @@ def plan_per_kit(model: Compiled, split: Split, solve: Solver,
                        goal, semantics)
         if trial is None and previous and (last := _renamed(previous, mine)) is not None:
             trial = _trial(model, view, substitutes(last, view.atoms), goal, semantics)
+        solved_here = trial is None
         if trial is not None:
             reused += 1
         else:
@@ -315,10 +316,10 @@ def plan_per_kit(model: Compiled, split: Split, solve: Solver,
             if trial is None:
                 return PerKit("error", (), f"the plan of {key}'s sub-problem ({i} of {total}) "
                               "does not reach its sub-goal", planned, reused, key)
-            cache[shape] = tuple(PlanStep(s.action, _rename_args(s.args, own))
-                                 for s in trial[0])
         sub_steps, followed = trial
         previous = tuple(PlanStep(s.action, _rename_args(s.args, own)) for s in sub_steps)
+        if solved_here:
+            cache[shape] = previous
         buckets.put_back(key, followed.state)
         steps.extend(sub_steps)
     progress(f"planned {total} sub-problems, one per {split.key_type}", total, total)

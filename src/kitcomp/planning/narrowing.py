@@ -20,7 +20,7 @@ from fractions import Fraction
 from kitcomp.errors import PlanningError
 from kitcomp.model import Atom, Comparison, Compiled, FunctionTerm, Literal, PlanStep
 from kitcomp.model.numbers import Number
-from kitcomp.planning.counting import below, groups_of, member_class
+from kitcomp.planning.counting import below, groups_of, member_class, member_facts
 
 
 def narrowed(model: Compiled) -> Compiled:
@@ -75,31 +75,39 @@ class Substitutes:
     is a guess that the simulation confirms or refuses, never an assumption."""
 
     def __init__(self, model: Compiled) -> None:
-        try:
-            cls = member_class(model)
-        except PlanningError:
-            self.group_of: dict[str, str] = {}
-            return
-        problem = model.problem
-        groups = groups_of(problem, below(model.domain, cls))
-        self.group_of = {m: token for token, ms in groups.items() for m in ms}
-        self.members = groups
-        self.initial = _facts(problem.init, self.group_of)
+        self.model = model
+        self.group_of: dict[str, str] | None = None  # found at the first call: most plans
+        self.members: dict[str, tuple[str, ...]] = {}  # reuse by shape and never call
+        self.initial: dict[str, frozenset[tuple[str, tuple[str, ...]]]] = {}
+
+    def _groups(self) -> dict[str, str]:
+        if self.group_of is None:
+            try:
+                cls = member_class(self.model)
+            except PlanningError:
+                self.group_of = {}
+                return self.group_of
+            problem = self.model.problem
+            self.members = groups_of(problem, below(self.model.domain, cls))
+            self.group_of = {m: token for token, ms in self.members.items() for m in ms}
+            self.initial = member_facts(problem.init, self.group_of)
+        return self.group_of
 
     def __call__(self, steps: Sequence[PlanStep], atoms: Iterable[Atom]
                  ) -> tuple[PlanStep, ...] | None:
         """`steps` with the members they name replaced by members of the same groups whose
         facts in `atoms` are still their initial ones (None: not enough of them, or nothing to
         replace)."""
-        if not self.group_of:
+        group_of = self._groups()
+        if not group_of:
             return None
         used: dict[str, list[str]] = {}
         for s in steps:
             for a in s.args:
-                token = self.group_of.get(a)
+                token = group_of.get(a)
                 if token is not None and a not in used.setdefault(token, []):
                     used[token].append(a)
-        now = _facts(atoms, self.group_of)
+        now = member_facts(atoms, group_of)
         swap: dict[str, str] = {}
         for token, taken in used.items():
             fresh = [m for m in self.members[token] if now.get(m) == self.initial.get(m)]
@@ -110,13 +118,3 @@ class Substitutes:
             return None
         return tuple(PlanStep(s.action, tuple(swap.get(a, a) for a in s.args)) for s in steps)
 
-
-def _facts(atoms: Iterable[Atom], group_of: dict[str, str]) -> dict[str, frozenset[object]]:
-    """Each member's facts, the member written as "?"."""
-    found: dict[str, set[object]] = {}
-    for atom in atoms:
-        for a in atom.args:
-            if a in group_of:
-                found.setdefault(a, set()).add(
-                    (atom.predicate, tuple("?" if b == a else b for b in atom.args)))
-    return {m: frozenset(f) for m, f in found.items()}
