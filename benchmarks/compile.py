@@ -16,8 +16,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from benchmarks.orders import generated
 from benchmarks.proc import label, showing
-from kitcomp.tools.generate import spec_for, write_cell
 
 RESULTS = Path(__file__).resolve().parent / "results"
 #: (part types, parts per kit, kits): 100, 1,000 and 10,000 parts.
@@ -59,20 +59,19 @@ def main(sizes: tuple[tuple[int, int, int], ...] = SIZES, runs: int = RUNS,
             "|---:|---:|---:|---:|---:|"]
     with tempfile.TemporaryDirectory() as tmp:
         largest, largest_parts = None, 0
-        for types, per_kit, kits in sizes:
-            spec = spec_for(types, per_kit, kits)
-            cell = Path(tmp) / spec.name
-            write_cell(spec, cell)
+        for spec, cell in generated(sizes, Path(tmp)):
             from kitcomp.loaders.registry import read_graph
+
+            parts, kits = sum(n for _, n in spec.per_kit) * spec.kits, spec.kits
 
             triples = len(read_graph(cell / "init.owl"))
             seconds = _median_seconds([kitcomp, "compile", str(cell), "-o", str(cell / "out")],
                                       runs)
             size = (cell / "init.owl").stat().st_size / 1e6
-            rows.append(f"| {per_kit * kits:,} | {kits} | {size:.1f} MB | {triples:,} | "
+            rows.append(f"| {parts:,} | {kits} | {size:.1f} MB | {triples:,} | "
                         f"{seconds:.2f} |")
             print(rows[-1], flush=True)
-            largest, largest_parts = cell, per_kit * kits
+            largest, largest_parts = cell, parts
         assert largest is not None
         # `kitcomp generate` writes RDF/XML: the file is parsed as it is
         ours, theirs, count = _parse_seconds(largest / "init.owl")

@@ -23,9 +23,9 @@ import time
 from pathlib import Path
 
 from benchmarks.inspection import with_inspection
+from benchmarks.orders import generated
 from benchmarks.proc import median, write_results
 from kitcomp.model import Compiled
-from kitcomp.tools.generate import spec_for, write_cell
 
 RESULTS = Path(__file__).resolve().parent / "results"
 #: (part types, parts per kit, kits): 200 parts in 10 kits, 1,000 in 20.
@@ -78,14 +78,11 @@ def main(argv: list[str] | None = None) -> None:
     rows: list[str] = []
     print("\n".join(header), flush=True)
     with tempfile.TemporaryDirectory() as tmp:
-        for types, per_kit, kits in SIZES:
-            spec = spec_for(types, per_kit, kits)
-            cell = Path(tmp) / spec.name
-            write_cell(spec, cell)
+        for spec, cell in generated(SIZES, Path(tmp)):
             model = kitcomp.load(cell)
             parts = sum(1 for o in model.problem.objects if o.type == "Part")
             inspected = with_inspection(cell)
-            for row in _rows(model, inspected, parts, kits, args.runs, args.timeout):
+            for row in _rows(model, inspected, parts, spec.kits, args.runs, args.timeout):
                 rows.append(row)
                 print(row, flush=True)
     lines = [

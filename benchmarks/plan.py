@@ -24,8 +24,8 @@ import tempfile
 from pathlib import Path
 
 from benchmarks.nist_formulation import domain_file, problem_text
+from benchmarks.orders import generated
 from benchmarks.proc import Run, median, run, write_results
-from kitcomp.tools.generate import spec_for, write_cell
 
 RESULTS = Path(__file__).resolve().parent / "results"
 #: (part types, parts per kit, kits): 6, 100, 300 and 1,000 parts.
@@ -119,12 +119,9 @@ def main(argv: list[str] | None = None) -> None:
     rows: list[str] = []
     print("\n".join(header), flush=True)
     with tempfile.TemporaryDirectory() as tmp:
-        for types, per_kit, kits in SIZES:
-            spec = spec_for(types, per_kit, kits)
-            cell = Path(tmp) / spec.name
-            write_cell(spec, cell)
+        for spec, cell in generated(SIZES, Path(tmp)):
             parts = sum(spec.tray_stock(n) for _, n in spec.per_kit)
-            for row in _cell_rows(cell, parts, kits, args.runs, args.timeout):
+            for row in _cell_rows(cell, parts, spec.kits, args.runs, args.timeout):
                 rows.append(row)
                 print(row, flush=True)
     lines = [
