@@ -56,7 +56,13 @@ def test_stopping_kitcomp_stops_its_planner(stop: signal.Signals, tmp_path: Path
     assert _java_children(mark, proc.pid), "the planner never started"
     time.sleep(1.0)
     proc.send_signal(stop)
-    proc.communicate(timeout=30)
+    try:
+        proc.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        for pid in [proc.pid, *_java_children(mark, proc.pid)]:
+            os.kill(pid, signal.SIGKILL)
+        proc.communicate()
+        pytest.fail(f"kitcomp went on for 30 s after {stop.name}")
     deadline = time.monotonic() + 10
     while _java_children(mark, proc.pid) and time.monotonic() < deadline:
         time.sleep(0.2)
@@ -64,3 +70,41 @@ def test_stopping_kitcomp_stops_its_planner(stop: signal.Signals, tmp_path: Path
     for pid in left:
         os.kill(pid, signal.SIGKILL)
     assert not left, "the planner outlived kitcomp"
+
+
+_SWALLOWING = """
+import sys, time
+from kitcomp.cli.common import stop_on_signals
+from kitcomp.planning.processes import launch
+stop_on_signals()
+planner = launch(["sleep", "60"])
+print("started", flush=True)
+deadline = time.monotonic() + 20
+while time.monotonic() < deadline and planner.poll() is None:
+    try:
+        time.sleep(0.05)
+    except BaseException:  # as a library's bare except: the signal's exception is lost
+        pass
+print("planner", planner.poll(), flush=True)
+try:
+    launch(["sleep", "60"])
+    print("started again")
+except (KeyboardInterrupt, SystemExit) as e:
+    print("refused", type(e).__name__, getattr(e, "code", ""))
+"""
+
+
+@pytest.mark.parametrize("stop", [signal.SIGTERM, signal.SIGINT])
+def test_a_planner_is_killed_even_where_a_library_swallows_the_interrupt(
+        stop: signal.Signals) -> None:
+    proc = subprocess.Popen([sys.executable, "-c", _SWALLOWING], stdout=subprocess.PIPE,
+                            text=True)
+    assert proc.stdout is not None
+    assert proc.stdout.readline().strip() == "started"
+    proc.send_signal(stop)
+    out, _ = proc.communicate(timeout=30)
+    lines = out.splitlines()
+    assert lines[0] == f"planner {-signal.SIGKILL}"  # killed at once, not after the 20 s
+    code = "" if stop == signal.SIGINT else str(128 + stop)
+    expected = "KeyboardInterrupt" if stop == signal.SIGINT else "SystemExit"
+    assert lines[1].split() == ["refused", expected, *([code] if code else [])]

@@ -125,7 +125,7 @@ class Main(click.Group):
 
     def main(self, *args: Any, **kwargs: Any) -> Any:
         kwargs["standalone_mode"] = False
-        _exit_on_termination()
+        stop_on_signals()
         try:
             return super().main(*args, **kwargs)
         except click.UsageError as e:
@@ -152,18 +152,28 @@ class Main(click.Group):
 _NO_ARGS = getattr(click.exceptions, "NoArgsIsHelpError", ())
 
 
-def _exit_on_termination() -> None:
-    """SIGTERM and SIGHUP end kitcomp as an exit does (status 128 + the signal), so that what
-    it started (a planner's JVM, in a session of its own) is stopped with it and no output is
-    left half written."""
+def stop_on_signals() -> None:
+    """SIGTERM and SIGHUP end kitcomp as an exit does (status 128 + the signal), and SIGINT
+    (Ctrl-C) as an abort does, so that no output is left half written; each first kills the
+    planners kitcomp runs (kitcomp.planning.processes.stop_all), so that none outlives it even
+    where a library swallows the exception (a signal whose handler someone else set is left)."""
     import signal
 
     def stop(signum: int, _frame: object) -> None:
+        if "kitcomp.planning.processes" in sys.modules:  # else no planner was ever started
+            from kitcomp.planning.processes import stop_all
+
+            stop_all(signum)
+        if signum == signal.SIGINT:
+            raise KeyboardInterrupt
         raise SystemExit(128 + signum)
 
-    for name in ("SIGTERM", "SIGHUP"):
+    for name in ("SIGINT", "SIGTERM", "SIGHUP"):
         number = getattr(signal, name, None)
-        if number is not None and signal.getsignal(number) == signal.SIG_DFL:
+        if number is None:
+            continue
+        ours = signal.default_int_handler if name == "SIGINT" else signal.SIG_DFL
+        if signal.getsignal(number) == ours:
             with contextlib.suppress(ValueError):  # not the main thread: left as it is
                 signal.signal(number, stop)
 

@@ -10,6 +10,7 @@ import signal
 import subprocess
 import threading
 import time
+import weakref
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,12 +32,45 @@ class Ended:
     plan: str | None
 
 
+#: The planner processes started and not yet reaped, and the signal kitcomp was told to stop
+#: by (SIGINT, SIGTERM), once it has been.
+_RUNNING: weakref.WeakSet[subprocess.Popen[str]] = weakref.WeakSet()
+_STOPPED_BY: list[int] = []
+
+
+def stop_all(signum: int) -> None:
+    """Kitcomp is being stopped by signal `signum`: every planner it runs is killed now and
+    none is started from here on. A signal handler calls it before it raises, so that a planner
+    stops even where a library swallows the exception the signal raised (owlready2 has bare
+    `except:` clauses) and kitcomp went on."""
+    _STOPPED_BY.append(signum)
+    for proc in list(_RUNNING):
+        if proc.returncode is not None:  # reaped: its number may be another's now
+            continue
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except OSError:
+            continue
+
+
+def _refuse_if_stopped() -> None:
+    if _STOPPED_BY:
+        signum = _STOPPED_BY[0]
+        if signum == signal.SIGINT:
+            raise KeyboardInterrupt
+        raise SystemExit(128 + signum)
+
+
 def launch(cmd: Sequence[str], cwd: str | None = None,
            pass_fds: Sequence[int] = ()) -> subprocess.Popen[str]:
-    """Start a planner (OSError when it cannot be)."""
-    return subprocess.Popen(list(cmd), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+    """Start a planner (OSError when it cannot be; KeyboardInterrupt or SystemExit once kitcomp
+    is being stopped, see stop_all)."""
+    _refuse_if_stopped()
+    proc = subprocess.Popen(list(cmd), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True, errors="replace", start_new_session=True, cwd=cwd,
                             pass_fds=tuple(pass_fds))
+    _RUNNING.add(proc)
+    return proc
 
 
 def wait(proc: subprocess.Popen[str], plan_file: Path, timeout: float | None, started: float,
@@ -55,6 +89,7 @@ def wait(proc: subprocess.Popen[str], plan_file: Path, timeout: float | None, st
         kill(proc)
         raise
     finally:
+        _RUNNING.discard(proc)
         if writer is not None:
             writer.join(timeout=1)
     seconds = time.perf_counter() - started
@@ -71,6 +106,7 @@ def kill(proc: subprocess.Popen[str]) -> None:
     except OSError:
         proc.kill()
     proc.communicate()
+    _RUNNING.discard(proc)
 
 
 def killed(returncode: int) -> str:
