@@ -78,10 +78,12 @@ from kitcomp.cli.common import stop_on_signals
 from kitcomp.planning.processes import launch
 stop_on_signals()
 planner = launch(["sleep", "60"])
-print("started", flush=True)
-deadline = time.monotonic() + 20
+deadline, announced = time.monotonic() + 20, False
 while time.monotonic() < deadline and planner.poll() is None:
-    try:
+    try:  # "started" is said inside the loop: the signal comes once it is read
+        if not announced:
+            announced = True
+            print("started", flush=True)
         time.sleep(0.05)
     except BaseException:  # as a library's bare except: the signal's exception is lost
         pass
@@ -98,12 +100,13 @@ except (KeyboardInterrupt, SystemExit) as e:
 def test_a_planner_is_killed_even_where_a_library_swallows_the_interrupt(
         stop: signal.Signals) -> None:
     proc = subprocess.Popen([sys.executable, "-c", _SWALLOWING], stdout=subprocess.PIPE,
-                            text=True)
+                            stderr=subprocess.PIPE, text=True)
     assert proc.stdout is not None
     assert proc.stdout.readline().strip() == "started"
     proc.send_signal(stop)
-    out, _ = proc.communicate(timeout=30)
+    out, err = proc.communicate(timeout=30)
     lines = out.splitlines()
+    assert len(lines) == 2, err
     assert lines[0] == f"planner {-signal.SIGKILL}"  # killed at once, not after the 20 s
     code = "" if stop == signal.SIGINT else str(128 + stop)
     expected = "KeyboardInterrupt" if stop == signal.SIGINT else "SystemExit"
