@@ -66,10 +66,11 @@ def with_part_d(out: Path, parts: int = 4, asked: int = 6) -> Path:
     return with_part_type_d(out, parts, asked)
 
 
-def big_slip(out: Path) -> Path:
-    """The 10,000-part order (200 kits) with kit 7 asking 6 parts C (stated by hand in its init
-    file, over its kit design's 5): 1,001 of a tray of 1,000."""
-    write_cell(spec_for(10, 50, 200), out)
+def big_slip(out: Path, kits: int = 200) -> Path:
+    """An order of `kits` kits of 50 parts (10,000 parts for 200) with kit 7 asking 6 parts C
+    (stated by hand in its init file, over its kit design's 5): one more than the tray holds
+    (1,001 of 1,000 for 200 kits)."""
+    write_cell(spec_for(10, 50, kits), out)
     state_capacity(out / "init.owl", "kit_a5b5c5d5e5f5g5h5i5j5_7", "part_c_tray", 6)
     return out
 

@@ -1,5 +1,8 @@
-"""Protégé's "Start reasoner": HermiT (through owlready2) realizes soap.owl and fmea.owl quickly,
-and what it infers makes sense (docs/ontology.md, "Reasoning")."""
+"""Protégé's "Start reasoner": HermiT (through owlready2) realizes fmea.owl quickly, and what it
+infers makes sense (docs/ontology.md, "Reasoning"). fmea.owl imports soap.owl (which imports
+soap-core.owl and kitting.owl), so this one run reasons over every axiom of soap.owl too: what
+contradicts or runs away in soap.owl alone does so here, and the checks below are of soap.owl's
+individuals."""
 
 from __future__ import annotations
 
@@ -36,10 +39,9 @@ pytestmark = [pytest.mark.skipif(shutil.which("java") is None, reason="HermiT ne
               pytest.mark.slow]
 
 
-@pytest.mark.parametrize("name", ["soap.owl", "fmea.owl"])
-def test_hermit_realizes_the_ontology(name: str) -> None:
+def test_hermit_realizes_the_ontologies() -> None:
     # a guard, not a timing: before the pairs were modelled it ran for more than 200 s
-    done = subprocess.run([sys.executable, "-c", SCRIPT, str(ONTOLOGIES), name],
+    done = subprocess.run([sys.executable, "-c", SCRIPT, str(ONTOLOGIES), "fmea.owl"],
                           capture_output=True, text=True, timeout=180)
     assert done.returncode == 0, done.stderr[-1500:]
     found = json.loads(done.stdout.strip().splitlines()[-1])

@@ -87,14 +87,14 @@ def test_a_proven_reason_skips_the_planner(example_copy: Path) -> None:
 
 
 @pytest.mark.slow
-def test_the_slip_in_a_10000_part_order_is_explained(tmp_path: Path) -> None:
-    """200 kits of 50 parts, each tray holding what the kits need: one kit asking one part
-    more asks 1001 of a tray that holds 1,000 (benchmarks/reasons.py times it)."""
-    cell = big_slip(tmp_path / "big")
+def test_the_slip_in_a_2000_part_order_is_explained(tmp_path: Path) -> None:
+    """40 kits of 50 parts, each tray holding what the kits need: one kit asking one part more
+    asks 201 of a tray that holds 200 (benchmarks/reasons.py times the 10,000-part order)."""
+    cell = big_slip(tmp_path / "big", kits=40)
     from kitcomp.planning.reasons import explain_unsolvable
 
     reason = explain_unsolvable(kitcomp.load(cell))
     assert isinstance(reason, Bound)
-    assert (reason.needed, reason.reachable, len(reason.goals)) == (1001, 1000, 200)
-    assert reason.text().startswith("capacity-kit ?kit part_c_tray asks 1001 in all over 200 "
+    assert (reason.needed, reason.reachable, len(reason.goals)) == (201, 200, 40)
+    assert reason.text().startswith("capacity-kit ?kit part_c_tray asks 201 in all over 40 "
                                     "Kits (5 each, 6 for kit_a5b5c5d5e5f5g5h5i5j5_7)")
