@@ -25,21 +25,10 @@ from dataclasses import dataclass
 from enum import Enum
 
 from kitcomp.errors import ModelError
+from kitcomp.model import soap
 from kitcomp.model.numbers import Number
 from kitcomp.model.plan import PlanStep
 from kitcomp.model.problem import Compiled
-from kitcomp.model.soap import (
-    Action,
-    Atom,
-    Comparison,
-    Condition,
-    Domain,
-    EffectItem,
-    FunctionTerm,
-    Literal,
-    NumericEffect,
-    Parameter,
-)
 from kitcomp.model.state import State
 
 
@@ -73,14 +62,14 @@ class Inapplicable:
 
     reason: Refusal
     step: PlanStep
-    conditions: tuple[Condition, ...] = ()
-    values: tuple[tuple[FunctionTerm, Number | None], ...] = ()
+    conditions: tuple[soap.Condition, ...] = ()
+    values: tuple[tuple[soap.FunctionTerm, Number | None], ...] = ()
     argument: int = 0
-    parameter: Parameter | None = None
+    parameter: soap.Parameter | None = None
     found: str = ""
-    parameters: tuple[Parameter, ...] = ()
+    parameters: tuple[soap.Parameter, ...] = ()
     known: tuple[str, ...] = ()
-    effect: NumericEffect | None = None
+    effect: soap.NumericEffect | None = None
     among: str = "the problem"
 
     def text(self) -> str:
@@ -108,42 +97,42 @@ class Inapplicable:
         return f"conflicting effects on {self.effect.term.text()}"
 
 
-def _seen(c: Condition, value: Callable[[FunctionTerm], Number | None]) -> str:
-    return c.seen_text(value) if isinstance(c, Comparison) else c.text()
+def _seen(c: soap.Condition, value: Callable[[soap.FunctionTerm], Number | None]) -> str:
+    return c.seen_text(value) if isinstance(c, soap.Comparison) else c.text()
 
 
 # ------------------------------------------------------------------------------------ grounding
 
 
-def ground_atom(atom: Atom, binding: Mapping[str, str]) -> Atom:
+def ground_atom(atom: soap.Atom, binding: Mapping[str, str]) -> soap.Atom:
     """`atom` with its variables replaced by the objects they are bound to."""
-    return Atom(atom.predicate, tuple(binding[a] for a in atom.args))
+    return soap.Atom(atom.predicate, tuple(binding[a] for a in atom.args))
 
 
-def ground_term(term: FunctionTerm, binding: Mapping[str, str]) -> FunctionTerm:
+def ground_term(term: soap.FunctionTerm, binding: Mapping[str, str]) -> soap.FunctionTerm:
     """`term` with its variables replaced by the objects they are bound to."""
-    return FunctionTerm(term.function, tuple(binding[a] for a in term.args))
+    return soap.FunctionTerm(term.function, tuple(binding[a] for a in term.args))
 
 
-def ground_condition(c: Condition, binding: Mapping[str, str]) -> Condition:
+def ground_condition(c: soap.Condition, binding: Mapping[str, str]) -> soap.Condition:
     """`c` with its variables replaced by the objects they are bound to."""
-    if isinstance(c, Literal):
-        return Literal(ground_atom(c.atom, binding), c.positive)
-    sides = [ground_term(s, binding) if isinstance(s, FunctionTerm) else s
+    if isinstance(c, soap.Literal):
+        return soap.Literal(ground_atom(c.atom, binding), c.positive)
+    sides = [ground_term(s, binding) if isinstance(s, soap.FunctionTerm) else s
              for s in (c.left, c.right)]
-    return Comparison(c.comparator, sides[0], sides[1])
+    return soap.Comparison(c.comparator, sides[0], sides[1])
 
 
-def ground_effect(e: EffectItem, binding: Mapping[str, str]) -> EffectItem:
+def ground_effect(e: soap.EffectItem, binding: Mapping[str, str]) -> soap.EffectItem:
     """`e` with its variables replaced by the objects they are bound to."""
-    if isinstance(e, Literal):
-        return Literal(ground_atom(e.atom, binding), e.positive)
+    if isinstance(e, soap.Literal):
+        return soap.Literal(ground_atom(e.atom, binding), e.positive)
     return ground_update(e, binding)
 
 
-def ground_update(e: NumericEffect, binding: Mapping[str, str]) -> NumericEffect:
+def ground_update(e: soap.NumericEffect, binding: Mapping[str, str]) -> soap.NumericEffect:
     """A numeric effect with its variables replaced by the objects they are bound to."""
-    return NumericEffect(e.update, ground_term(e.term, binding), e.value)
+    return soap.NumericEffect(e.update, ground_term(e.term, binding), e.value)
 
 
 class GroundStep:
@@ -152,33 +141,33 @@ class GroundStep:
 
     __slots__ = ("_effect", "_pre", "action", "binding", "step")
 
-    def __init__(self, step: PlanStep, action: Action) -> None:
+    def __init__(self, step: PlanStep, action: soap.Action) -> None:
         self.step, self.action = step, action
         self.binding = {p.name: a for p, a in zip(action.parameters, step.args, strict=True)}
-        self._pre: tuple[Condition, ...] | None = None
-        self._effect: tuple[EffectItem, ...] | None = None
+        self._pre: tuple[soap.Condition, ...] | None = None
+        self._effect: tuple[soap.EffectItem, ...] | None = None
 
     @property
-    def precondition(self) -> tuple[Condition, ...]:
+    def precondition(self) -> tuple[soap.Condition, ...]:
         """The ground precondition, in the action's order."""
         if self._pre is None:
             self._pre = tuple(ground_condition(c, self.binding) for c in self.action.precondition)
         return self._pre
 
     @property
-    def effect(self) -> tuple[EffectItem, ...]:
+    def effect(self) -> tuple[soap.EffectItem, ...]:
         """The ground effect, in the action's order."""
         if self._effect is None:
             self._effect = tuple(ground_effect(e, self.binding) for e in self.action.effect)
         return self._effect
 
-    def literals(self, phase: str) -> list[tuple[Literal, bool]]:
+    def literals(self, phase: str) -> list[tuple[soap.Literal, bool]]:
         """The ground literals of the precondition (phase "pre") or the effect ("post"), each
         with whether the ontology marks it as bookkeeping no snapshot can show."""
         items = self.action.precondition if phase == "pre" else self.action.effect
         hidden = set(self.action.unobservable)
-        return [(Literal(ground_atom(i.atom, self.binding), i.positive), i in hidden)
-                for i in items if isinstance(i, Literal)]
+        return [(soap.Literal(ground_atom(i.atom, self.binding), i.positive), i in hidden)
+                for i in items if isinstance(i, soap.Literal)]
 
 
 # ------------------------------------------------------------------------------------ semantics
@@ -196,7 +185,7 @@ class Semantics:
     """The steps of `domain` over objects of the types `objects` maps them to (None: any
     names; only the action and the number of arguments are checked)."""
 
-    def __init__(self, domain: Domain, objects: Mapping[str, str] | None = None,
+    def __init__(self, domain: soap.Domain, objects: Mapping[str, str] | None = None,
                  among: str = "the problem") -> None:
         self.domain, self.objects, self.among = domain, objects, among
 
@@ -241,7 +230,7 @@ class Semantics:
         be made); stops at the first condition that fails."""
         b = g.binding
         for c in g.action.precondition:
-            if isinstance(c, Literal):
+            if isinstance(c, soap.Literal):
                 if state.holds(ground_atom(c.atom, b)) != c.positive:
                     return False
             elif not state.satisfies(ground_condition(c, b)):
@@ -253,7 +242,7 @@ class Semantics:
         numeric effect that cannot be made), or None."""
         false = state.unmet(g.precondition)
         if false:
-            seen = {t: state.value(t) for c in false if isinstance(c, Comparison)
+            seen = {t: state.value(t) for c in false if isinstance(c, soap.Comparison)
                     for t in c.terms()}
             return Inapplicable(Refusal.PRECONDITION, g.step, conditions=false,
                                 values=tuple(seen.items()), among=self.among)
@@ -261,19 +250,19 @@ class Semantics:
         return updates if isinstance(updates, Inapplicable) else None
 
     def successor(self, state: State, g: GroundStep, *,
-                  keep: Callable[[Atom], bool] | None = None, numeric: bool = True) -> State:
+                  keep: Callable[[soap.Atom], bool] | None = None, numeric: bool = True) -> State:
         """The state `g`'s effects make of `state`, its precondition not checked: `keep`
         selects the literal effects made (default all); `numeric=False` leaves the values.
         ModelError when a numeric effect cannot be made (see `applies`, `refusal`)."""
         b = g.binding
-        deleted: list[Atom] = []
-        added: list[Atom] = []
+        deleted: list[soap.Atom] = []
+        added: list[soap.Atom] = []
         for e in g.action.effect:
-            if isinstance(e, Literal):
+            if isinstance(e, soap.Literal):
                 atom = ground_atom(e.atom, b)
                 if keep is None or keep(atom):
                     (added if e.positive else deleted).append(atom)
-        values: dict[FunctionTerm, Number | None] = {}
+        values: dict[soap.FunctionTerm, Number | None] = {}
         if numeric:
             updates = _updates(state, g)
             if isinstance(updates, Inapplicable):
@@ -290,12 +279,12 @@ class Semantics:
         return why if why is not None else self.successor(state, g)
 
 
-def _updates(state: State, g: GroundStep) -> dict[FunctionTerm, Number | None] | Inapplicable:
+def _updates(state: State, g: GroundStep) -> dict[soap.FunctionTerm, Number | None] | Inapplicable:
     """The values `g`'s numeric effects give, computed from `state`; or why they cannot."""
-    new: dict[FunctionTerm, Number | None] = {}
-    assigned: set[FunctionTerm] = set()
+    new: dict[soap.FunctionTerm, Number | None] = {}
+    assigned: set[soap.FunctionTerm] = set()
     for e in g.action.effect:
-        if not isinstance(e, NumericEffect):
+        if not isinstance(e, soap.NumericEffect):
             continue
         term = ground_term(e.term, g.binding)
         if e.update == "assign":
@@ -314,7 +303,7 @@ def _updates(state: State, g: GroundStep) -> dict[FunctionTerm, Number | None] |
     return new
 
 
-def ground_step(domain: Domain, step: PlanStep) -> GroundStep:
+def ground_step(domain: soap.Domain, step: PlanStep) -> GroundStep:
     """`step` as an instance of its action of `domain` (any objects); ModelError naming what is
     wrong when it is none."""
     g = Semantics(domain).ground(step)
@@ -335,7 +324,7 @@ class Followed:
     state: State
     done: int
     refusal: Inapplicable | None = None
-    unmet: tuple[Condition, ...] = ()
+    unmet: tuple[soap.Condition, ...] = ()
 
     @property
     def reached(self) -> bool:
@@ -344,7 +333,7 @@ class Followed:
 
 
 def follow(model: Compiled, steps: Sequence[PlanStep], state: State | None = None,
-           goal: Sequence[Condition] | None = None,
+           goal: Sequence[soap.Condition] | None = None,
            semantics: Semantics | None = None) -> Followed:
     """Follow `steps` from `state` (the problem's init) while each applies; then check `goal`
     (the problem's)."""

@@ -18,21 +18,8 @@ import re
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 
 from kitcomp.errors import LoadError
-from kitcomp.model import (
-    Action,
-    Atom,
-    Comparison,
-    Condition,
-    EffectItem,
-    FunctionDef,
-    FunctionTerm,
-    KittingClass,
-    KittingObject,
-    Literal,
-    NumericEffect,
-    PredicateDef,
-)
-from kitcomp.model.soap import Domain
+from kitcomp.model import soap
+from kitcomp.model.kitting import KittingClass, KittingObject
 
 OBJECT = "object"
 #: (kind, name, arguments): one use of a predicate or a function.
@@ -60,22 +47,22 @@ def _fail(what: str, line: int | None, where: str) -> LoadError:
     return LoadError(f"line {line}: {what}" if line else what, where)
 
 
-def _uses(item: Condition | EffectItem) -> Iterator[Use]:
-    if isinstance(item, Literal):
+def _uses(item: soap.Condition | soap.EffectItem) -> Iterator[Use]:
+    if isinstance(item, soap.Literal):
         yield "predicate", item.atom.predicate, item.atom.args
-    elif isinstance(item, Comparison):
+    elif isinstance(item, soap.Comparison):
         for side in (item.left, item.right):
-            if isinstance(side, FunctionTerm):
+            if isinstance(side, soap.FunctionTerm):
                 yield "function", side.function, side.args
-    elif isinstance(item, NumericEffect):
+    elif isinstance(item, soap.NumericEffect):
         yield "function", item.term.function, item.term.args
 
 
 class _Declared:
     """The types, predicates and functions a domain declares (lower case, with arities)."""
 
-    def __init__(self, types: Iterable[str], predicates: Iterable[PredicateDef],
-                 functions: Iterable[FunctionDef]) -> None:
+    def __init__(self, types: Iterable[str], predicates: Iterable[soap.PredicateDef],
+                 functions: Iterable[soap.FunctionDef]) -> None:
         self.types = {t.lower() for t in types} | {OBJECT}
         self.arity = {"predicate": {p.name.lower(): len(p.params) for p in predicates},
                       "function": {f.name.lower(): len(f.params) for f in functions}}
@@ -93,8 +80,8 @@ class _Declared:
         return None
 
 
-def check_domain(types: Sequence[KittingClass], predicates: Sequence[PredicateDef],
-                 functions: Sequence[FunctionDef], actions: Sequence[Action], text: str,
+def check_domain(types: Sequence[KittingClass], predicates: Sequence[soap.PredicateDef],
+                 functions: Sequence[soap.FunctionDef], actions: Sequence[soap.Action], text: str,
                  where: str) -> None:
     """LoadError (file, line) for a domain that uses what it does not declare."""
     known = _Declared([t.name for t in types], predicates, functions)
@@ -117,9 +104,9 @@ def check_domain(types: Sequence[KittingClass], predicates: Sequence[PredicateDe
                         where)
 
 
-def check_problem(domain: Domain, objects: Sequence[KittingObject], init: Iterable[Atom],
-                  values: Mapping[FunctionTerm, object], goal: Sequence[Condition], text: str,
-                  where: str) -> None:
+def check_problem(domain: soap.Domain, objects: Sequence[KittingObject],
+                  init: Iterable[soap.Atom], values: Mapping[soap.FunctionTerm, object],
+                  goal: Sequence[soap.Condition], text: str, where: str) -> None:
     """LoadError (file, line) for a problem that uses what it or its domain does not declare."""
     known = _Declared([t.name for t in domain.types], domain.predicates, domain.functions)
     for o in objects:
@@ -142,18 +129,18 @@ def check_problem(domain: Domain, objects: Sequence[KittingObject], init: Iterab
                     line_of(text, [name, *args], [section]), where)
 
 
-def _said(item: Atom | FunctionTerm | Condition) -> str:
+def _said(item: soap.Atom | soap.FunctionTerm | soap.Condition) -> str:
     """How a message names an init fact, an init value or a goal condition."""
-    if isinstance(item, Atom):
+    if isinstance(item, soap.Atom):
         return f"init fact {item.text()}"
-    if isinstance(item, FunctionTerm):
+    if isinstance(item, soap.FunctionTerm):
         return f"the init value of {item.text()}"
     return f"goal condition {item.text()}"
 
 
-def _facts(init: Iterable[Atom], values: Mapping[FunctionTerm, object],
-           goal: Sequence[Condition]
-           ) -> Iterator[tuple[str, Atom | FunctionTerm | Condition, list[Use]]]:
+def _facts(init: Iterable[soap.Atom], values: Mapping[soap.FunctionTerm, object],
+           goal: Sequence[soap.Condition]
+           ) -> Iterator[tuple[str, soap.Atom | soap.FunctionTerm | soap.Condition, list[Use]]]:
     """(section, the item, its uses) of each init fact, init value and goal condition."""
     for atom in init:
         yield ":init", atom, [("predicate", atom.predicate, atom.args)]

@@ -30,27 +30,10 @@ from typing import Any
 
 from kitcomp import kept
 from kitcomp.errors import LoadError
-from kitcomp.model import (
-    Action,
-    Atom,
-    Comparison,
-    Compiled,
-    Condition,
-    Domain,
-    EffectItem,
-    FunctionDef,
-    FunctionTerm,
-    KittingClass,
-    KittingObject,
-    Literal,
-    Numeric,
-    NumericEffect,
-    Parameter,
-    PredicateDef,
-    Problem,
-)
+from kitcomp.model import soap
+from kitcomp.model.kitting import KittingClass, KittingObject
 from kitcomp.model.numbers import Number, UnplannableNumber, plannable
-from kitcomp.model.soap import condition_key, effect_key
+from kitcomp.model.problem import Compiled, Problem
 from kitcomp.pddl.declared import check_domain, check_problem
 from kitcomp.resources import cache_folder
 
@@ -221,33 +204,33 @@ def _types(parsed: Any) -> tuple[KittingClass, ...]:
     return tuple(sorted(classes, key=lambda c: c.name))
 
 
-def _domain(parsed: Any, text: str, where: str) -> Domain:
+def _domain(parsed: Any, text: str, where: str) -> soap.Domain:
     if parsed.constants:
         raise Unsupported("domain constants are not supported; declare them as problem objects",
                           where)
     predicates = sorted(
-        (PredicateDef(str(p.name), tuple(_type_of(t, where) for t in p.terms))
+        (soap.PredicateDef(str(p.name), tuple(_type_of(t, where) for t in p.terms))
          for p in parsed.predicates), key=lambda p: p.name)
     functions = sorted(
-        (FunctionDef(str(f.name), tuple(_type_of(t, where) for t in f.terms))
+        (soap.FunctionDef(str(f.name), tuple(_type_of(t, where) for t in f.terms))
          for f in parsed.functions), key=lambda f: f.name)
     actions = sorted((_action(a, where) for a in parsed.actions), key=lambda a: a.name)
     types = _types(parsed)
     check_domain(types, predicates, functions, actions, text, where)
     try:
-        return Domain(str(parsed.name), types, tuple(predicates), tuple(functions),
-                      tuple(actions))
+        return soap.Domain(str(parsed.name), types, tuple(predicates), tuple(functions),
+                           tuple(actions))
     except ValueError as e:
         raise _fail(str(e), where) from None
 
 
-def _action(parsed: Any, where: str) -> Action:
+def _action(parsed: Any, where: str) -> soap.Action:
     here = f"{where}: action {parsed.name}"
-    params = tuple(Parameter(str(v.name), _type_of(v, here)) for v in parsed.parameters)
-    pre = sorted(set(_conditions(parsed.precondition, here)), key=condition_key)
-    effect = sorted(set(_effects(parsed.effect, here)), key=effect_key)
+    params = tuple(soap.Parameter(str(v.name), _type_of(v, here)) for v in parsed.parameters)
+    pre = sorted(set(_conditions(parsed.precondition, here)), key=soap.condition_key)
+    effect = sorted(set(_effects(parsed.effect, here)), key=soap.effect_key)
     try:
-        return Action(str(parsed.name), params, tuple(pre), tuple(effect))
+        return soap.Action(str(parsed.name), params, tuple(pre), tuple(effect))
     except ValueError as e:
         raise _fail(str(e), where) from None
 
@@ -271,21 +254,21 @@ def _name(term: Any) -> str:
     return str(term.name)
 
 
-def _atom(formula: Any) -> Atom | None:
+def _atom(formula: Any) -> soap.Atom | None:
     from pddl.logic.predicates import Predicate
 
     if isinstance(formula, Predicate):
-        return Atom(str(formula.name), tuple(_name(t) for t in formula.terms))
+        return soap.Atom(str(formula.name), tuple(_name(t) for t in formula.terms))
     return None
 
 
-def _numeric(expr: Any, where: str) -> Numeric:
+def _numeric(expr: Any, where: str) -> soap.Numeric:
     from pddl.logic.functions import NumericFunction, NumericValue
 
     if isinstance(expr, NumericValue):
         return _number(expr.value, where)
     if isinstance(expr, NumericFunction):
-        return FunctionTerm(str(expr.name), tuple(_name(t) for t in expr.terms))
+        return soap.FunctionTerm(str(expr.name), tuple(_name(t) for t in expr.terms))
     raise Unsupported(f"unsupported numeric expression {expr}: kitcomp reads function terms "
                       "and numbers only", where)
 
@@ -309,28 +292,28 @@ def _comparator(formula: Any) -> str | None:
     return kinds.get(type(formula))
 
 
-def _conditions(formula: Any, where: str) -> Iterator[Condition]:
+def _conditions(formula: Any, where: str) -> Iterator[soap.Condition]:
     from pddl.logic.base import Not
 
     for item in _conjuncts(formula):
         atom = _atom(item)
         if atom is not None:
-            yield Literal(atom)
+            yield soap.Literal(atom)
             continue
         if isinstance(item, Not) and _atom(item.argument) is not None:
             negated = _atom(item.argument)
             assert negated is not None
-            yield Literal(negated, positive=False)
+            yield soap.Literal(negated, positive=False)
             continue
         comparator = _comparator(item)
         if comparator is None or len(item.operands) != 2:
             raise Unsupported(f"unsupported condition {item}: kitcomp reads conjunctions of "
                               "literals and comparisons", where)
-        yield Comparison(comparator, _numeric(item.operands[0], where),
-                         _numeric(item.operands[1], where))
+        yield soap.Comparison(comparator, _numeric(item.operands[0], where),
+                              _numeric(item.operands[1], where))
 
 
-def _effects(formula: Any, where: str) -> Iterator[EffectItem]:
+def _effects(formula: Any, where: str) -> Iterator[soap.EffectItem]:
     from pddl.logic import functions as f
     from pddl.logic.base import Not
 
@@ -338,17 +321,17 @@ def _effects(formula: Any, where: str) -> Iterator[EffectItem]:
     for item in _conjuncts(formula):
         atom = _atom(item)
         if atom is not None:
-            yield Literal(atom)
+            yield soap.Literal(atom)
         elif isinstance(item, Not) and _atom(item.argument) is not None:
             negated = _atom(item.argument)
             assert negated is not None
-            yield Literal(negated, positive=False)
+            yield soap.Literal(negated, positive=False)
         elif type(item) in updates:
             target, value = (_numeric(o, where) for o in item.operands)
-            if not isinstance(target, FunctionTerm) or isinstance(value, FunctionTerm):
+            if not isinstance(target, soap.FunctionTerm) or isinstance(value, soap.FunctionTerm):
                 raise Unsupported(f"unsupported numeric effect {item}: kitcomp reads a "
                                   "function term changed by a number", where)
-            yield NumericEffect(updates[type(item)], target, value)
+            yield soap.NumericEffect(updates[type(item)], target, value)
         else:
             raise Unsupported(f"unsupported effect {item}: kitcomp reads literals and "
                               "numeric updates", where)
@@ -357,12 +340,12 @@ def _effects(formula: Any, where: str) -> Iterator[EffectItem]:
 # ------------------------------------------------------------------------------------- problem
 
 
-def _problem(parsed: Any, domain: Domain, text: str, where: str) -> Problem:
+def _problem(parsed: Any, domain: soap.Domain, text: str, where: str) -> Problem:
     from pddl.logic.functions import EqualTo, NumericFunction, NumericValue
 
     objects = sorted(KittingObject(str(o.name), _type_of(o, where), "") for o in parsed.objects)
-    atoms: set[Atom] = set()
-    values: dict[FunctionTerm, Number] = {}
+    atoms: set[soap.Atom] = set()
+    values: dict[soap.FunctionTerm, Number] = {}
     for fact in parsed.init:
         atom = _atom(fact)
         if atom is not None:
@@ -370,11 +353,11 @@ def _problem(parsed: Any, domain: Domain, text: str, where: str) -> Problem:
         elif (isinstance(fact, EqualTo) and isinstance(fact.operands[0], NumericFunction)
               and isinstance(fact.operands[1], NumericValue)):
             term = _numeric(fact.operands[0], where)
-            assert isinstance(term, FunctionTerm)
+            assert isinstance(term, soap.FunctionTerm)
             values[term] = _number(fact.operands[1].value, where)
         else:
             raise Unsupported(f"unsupported initial fact {fact}", where)
-    goal = tuple(sorted(set(_conditions(parsed.goal, f"{where}: goal")), key=condition_key))
+    goal = tuple(sorted(set(_conditions(parsed.goal, f"{where}: goal")), key=soap.condition_key))
     check_problem(domain, objects, atoms, values, goal, text, where)
     domain_name = str(parsed.domain_name) if parsed.domain_name is not None else domain.name
     try:

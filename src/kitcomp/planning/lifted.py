@@ -26,26 +26,12 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 from kitcomp.errors import PlanningError
-from kitcomp.model import (
-    Action,
-    Atom,
-    Comparison,
-    Compiled,
-    Condition,
-    Domain,
-    EffectItem,
-    FunctionDef,
-    FunctionTerm,
-    KittingObject,
-    Literal,
-    NumericEffect,
-    Parameter,
-    PlanStep,
-    Problem,
-)
+from kitcomp.model import soap
+from kitcomp.model.kitting import KittingObject
 from kitcomp.model.numbers import Number
+from kitcomp.model.plan import PlanStep
+from kitcomp.model.problem import Compiled, Problem
 from kitcomp.model.semantics import GroundStep, Semantics
-from kitcomp.model.soap import condition_key, effect_key
 from kitcomp.model.state import State
 from kitcomp.planning.counting import (
     Pattern,
@@ -111,7 +97,7 @@ def abstraction(model: Compiled) -> Abstraction:
                       | {p for p, _ in initial.values()})
     names = _Names({p: _unique(f"count-{'-and-'.join(p) or 'none'}", taken) for p in patterns},
                    {g.atom.predicate: _unique(f"count-{g.atom.predicate}", taken)
-                    for g in problem.goal if isinstance(g, Literal)
+                    for g in problem.goal if isinstance(g, soap.Literal)
                     and g.atom.predicate in local and set(g.atom.args) & set(token_of)})
     built = {v: act for v in found
              if (act := _lifted_action(domain.action(v.action), v, v.action, names, local))}
@@ -131,10 +117,10 @@ def abstraction(model: Compiled) -> Abstraction:
                        local, named)
 
 
-def _local_states(atoms: Sequence[Atom] | frozenset[Atom], token_of: dict[str, str],
+def _local_states(atoms: Sequence[soap.Atom] | frozenset[soap.Atom], token_of: dict[str, str],
                   local: dict[str, int]) -> dict[str, tuple[Pattern, tuple[str, ...]]]:
     """Each member's local state in `atoms`."""
-    facts: dict[str, list[Atom]] = {m: [] for m in token_of}
+    facts: dict[str, list[soap.Atom]] = {m: [] for m in token_of}
     for atom in atoms:
         position = local.get(atom.predicate)
         if position is not None:
@@ -154,15 +140,15 @@ def _name_variants(found: Sequence[Variant], taken: set[str]) -> dict[str, Varia
     return named
 
 
-def _count(names: _Names, pattern: Pattern, member: str, args: Sequence[str]) -> FunctionTerm:
-    return FunctionTerm(names.counts[pattern], (member, *args))
+def _count(names: _Names, pattern: Pattern, member: str, args: Sequence[str]) -> soap.FunctionTerm:
+    return soap.FunctionTerm(names.counts[pattern], (member, *args))
 
 
-def _lifted_action(a: Action, v: Variant, name: str, names: _Names, local: dict[str, int]
-                   ) -> Action | None:
+def _lifted_action(a: soap.Action, v: Variant, name: str, names: _Names, local: dict[str, int]
+                   ) -> soap.Action | None:
     """The variant as an action; None when it changes nothing."""
-    def is_local(item: Condition | EffectItem) -> bool:
-        return (isinstance(item, Literal) and item.atom.predicate in local
+    def is_local(item: soap.Condition | soap.EffectItem) -> bool:
+        return (isinstance(item, soap.Literal) and item.atom.predicate in local
                 and v.member in item.atom.args)
 
     source = _count(names, v.source, v.member, v.source_args)
@@ -170,33 +156,34 @@ def _lifted_action(a: Action, v: Variant, name: str, names: _Names, local: dict[
     if source == target and any(is_local(e) for e in a.effect):
         return None     # the member's facts are as the step makes them already (looking for a
         #                 part found): left out, which can lose plans only (the faithful has them)
-    pre: list[Condition] = [c for c in a.precondition if not is_local(c)]
-    pre.append(Comparison(">=", source, 1))
-    effect: list[EffectItem] = [e for e in a.effect if not is_local(e)]
+    pre: list[soap.Condition] = [c for c in a.precondition if not is_local(c)]
+    pre.append(soap.Comparison(">=", source, 1))
+    effect: list[soap.EffectItem] = [e for e in a.effect if not is_local(e)]
     if source != target:
-        effect += [NumericEffect("decrease", source, 1), NumericEffect("increase", target, 1)]
+        effect += [soap.NumericEffect("decrease", source, 1),
+                   soap.NumericEffect("increase", target, 1)]
     for changes, update in ((v.added, "increase"), (v.deleted, "decrease")):
-        effect += [NumericEffect(update, FunctionTerm(names.shadows[p], (v.member, *(
+        effect += [soap.NumericEffect(update, soap.FunctionTerm(names.shadows[p], (v.member, *(
             (o,) if o else ()))), 1) for p, o in changes if p in names.shadows]
     if not effect:
         return None
-    params = (*a.parameters, *(Parameter(n, t) for n, t in v.extras))
-    return Action(name, params, tuple(sorted(set(pre), key=condition_key)),
-                  tuple(sorted(set(effect), key=effect_key)), a.iri, a.comment)
+    params = (*a.parameters, *(soap.Parameter(n, t) for n, t in v.extras))
+    return soap.Action(name, params, tuple(sorted(set(pre), key=soap.condition_key)),
+                       tuple(sorted(set(effect), key=soap.effect_key)), a.iri, a.comment)
 
 
-def _count_functions(domain: Domain, cls: str, names: _Names,
-                     local: dict[str, int]) -> list[FunctionDef]:
+def _count_functions(domain: soap.Domain, cls: str, names: _Names,
+                     local: dict[str, int]) -> list[soap.FunctionDef]:
     def other(p: str) -> tuple[str, ...]:
         params = domain.predicate(p).params
         return () if len(params) == 1 else (params[1 - local[p]],)
 
-    out = [FunctionDef(fn, (cls, *(t for p in pattern for t in other(p))),
-                       comment=f"How many of the token's members hold just: "
-                               f"{', '.join(pattern) or 'none of the changing facts'}.")
+    out = [soap.FunctionDef(fn, (cls, *(t for p in pattern for t in other(p))),
+                            comment=f"How many of the token's members hold just: "
+                                    f"{', '.join(pattern) or 'none of the changing facts'}.")
            for pattern, fn in names.counts.items()]
-    out += [FunctionDef(fn, (cls, *other(p)), comment=f"For how many of the token's members "
-                                                      f"{p} holds.")
+    out += [soap.FunctionDef(fn, (cls, *other(p)),
+                             comment=f"For how many of the token's members {p} holds.")
             for p, fn in names.shadows.items()]
     return out
 
@@ -207,20 +194,20 @@ def _lifted_problem(model: Compiled, groups: dict[str, tuple[str, ...]],
                     local: dict[str, int], others: dict[str, tuple[str, ...]]) -> Problem:
     problem, domain = model.problem, model.domain
     kept = [o for o in problem.objects if o.name not in token_of or o.name in groups]
-    plain = {Atom(a.predicate, tuple(token_of.get(x, x) for x in a.args))
+    plain = {soap.Atom(a.predicate, tuple(token_of.get(x, x) for x in a.args))
              for a in problem.init if a.predicate not in local}
-    counts: dict[FunctionTerm, int] = defaultdict(int)
+    counts: dict[soap.FunctionTerm, int] = defaultdict(int)
     for member, (pattern, args) in initial.items():
         counts[_count(names, pattern, token_of[member], args)] += 1
     for atom in problem.init:
         if atom.predicate in names.shadows:
             counts[_shadow(names, atom, token_of, local)] += 1
-    values: dict[FunctionTerm, Number] = dict(problem.values)
+    values: dict[soap.FunctionTerm, Number] = dict(problem.values)
     tokens = sorted(groups)
     for fn, params in others.items():
         for args in _ground_args(domain, kept, params):
             for token in tokens:
-                term = FunctionTerm(fn, (token, *args))
+                term = soap.FunctionTerm(fn, (token, *args))
                 values[term] = counts.get(term, 0)
         if len(values) > MAX_VALUES:
             raise PlanningError(f"the counted formulation does not apply: more than "
@@ -230,28 +217,28 @@ def _lifted_problem(model: Compiled, groups: dict[str, tuple[str, ...]],
                    values=tuple(sorted(values.items())), goal=goal)
 
 
-def _shadow(names: _Names, atom: Atom, token_of: dict[str, str],
-            local: dict[str, int]) -> FunctionTerm:
+def _shadow(names: _Names, atom: soap.Atom, token_of: dict[str, str],
+            local: dict[str, int]) -> soap.FunctionTerm:
     position = local[atom.predicate]
     rest = atom.args[:position] + atom.args[position + 1:]
-    return FunctionTerm(names.shadows[atom.predicate], (token_of[atom.args[position]], *rest))
+    return soap.FunctionTerm(names.shadows[atom.predicate], (token_of[atom.args[position]], *rest))
 
 
-def _ground_args(domain: Domain, objects: Sequence[KittingObject],
+def _ground_args(domain: soap.Domain, objects: Sequence[KittingObject],
                  params: tuple[str, ...]) -> list[tuple[str, ...]]:
     choices = [[o.name for o in objects if domain.is_subtype(o.type, t)] for t in params]
     return list(itertools.product(*choices))
 
 
-def _lifted_goal(g: Literal | Comparison, token_of: dict[str, str], names: _Names,
-                 local: dict[str, int]) -> Literal | Comparison:
-    if isinstance(g, Comparison):
+def _lifted_goal(g: soap.Literal | soap.Comparison, token_of: dict[str, str], names: _Names,
+                 local: dict[str, int]) -> soap.Literal | soap.Comparison:
+    if isinstance(g, soap.Comparison):
         return g
     if g.atom.predicate in names.shadows:
         term = _shadow(names, g.atom, token_of, local)
-        return Comparison(">=" if g.positive else "<", term, 1)
-    return Literal(Atom(g.atom.predicate, tuple(token_of.get(a, a) for a in g.atom.args)),
-                   g.positive)
+        return soap.Comparison(">=" if g.positive else "<", term, 1)
+    args = tuple(token_of.get(a, a) for a in g.atom.args)
+    return soap.Literal(soap.Atom(g.atom.predicate, args), g.positive)
 
 
 # ------------------------------------------------------------------------------------- binding

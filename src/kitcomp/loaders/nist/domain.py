@@ -20,27 +20,13 @@ from kitcomp.loaders.nist import vocab as n
 from kitcomp.loaders.nist.individuals import Individuals
 from kitcomp.loaders.schema import Schema
 from kitcomp.loaders.vocab import NAMED_INDIVIDUAL
-from kitcomp.model import (
-    Action,
-    Atom,
-    Comparison,
-    Condition,
-    Domain,
-    EffectItem,
-    FunctionDef,
-    FunctionTerm,
-    Literal,
-    NumericEffect,
-    Parameter,
-    PredicateDef,
-)
+from kitcomp.model import soap
 from kitcomp.model.numbers import Number, number_text
-from kitcomp.model.soap import UPDATES, condition_key, effect_key
 
 DEFAULT_NAME = "kitting-domain"
 
 
-def read_domain(schema: Schema) -> Domain:
+def read_domain(schema: Schema) -> soap.Domain:
     """The domain of NIST's SOAP individuals in `schema`'s graph."""
     ind = Individuals(schema)
     actions = [_Action(ind, iri).read() for iri in ind.of_class(n.ACTION)]
@@ -57,7 +43,7 @@ def read_domain(schema: Schema) -> Domain:
     iris = {ind.kitting[t] for t in used}
     types = {a for t in iris for a in schema.ancestors(t)}
     domains = ind.of_class(n.DOMAIN)
-    return Domain(
+    return soap.Domain(
         name=local_name(domains[0]) if len(domains) == 1 else DEFAULT_NAME,
         types=tuple(sorted((schema.kitting_class(t) for t in types), key=lambda c: c.name)),
         predicates=tuple(sorted(predicates, key=lambda p: p.name)),
@@ -90,20 +76,20 @@ def parameter_types(ind: Individuals, iri: str, reference: str, target: str,
     return tuple(names)
 
 
-def predicate_def(ind: Individuals, iri: str) -> PredicateDef:
+def predicate_def(ind: Individuals, iri: str) -> soap.PredicateDef:
     """A PositivePredicate individual as a predicate kind."""
     name = local_name(iri)
     params = parameter_types(ind, iri, n.PREDICATE_REFERENCE, n.PREDICATE_TARGET,
                              f"predicate {name}")
-    return PredicateDef(name, params, iri, ind.description(iri, n.PREDICATE_DESCRIPTION))
+    return soap.PredicateDef(name, params, iri, ind.description(iri, n.PREDICATE_DESCRIPTION))
 
 
-def function_def(ind: Individuals, iri: str) -> FunctionDef:
+def function_def(ind: Individuals, iri: str) -> soap.FunctionDef:
     """A Function individual as a function kind (NIST's part-found-flag has no parameter)."""
     name = local_name(iri)
     params = parameter_types(ind, iri, n.FUNCTION_REFERENCE, n.FUNCTION_TARGET,
                              f"function {name}")
-    return FunctionDef(name, params, iri, ind.description(iri, n.FUNCTION_DESCRIPTION))
+    return soap.FunctionDef(name, params, iri, ind.description(iri, n.FUNCTION_DESCRIPTION))
 
 
 class _Action:
@@ -115,7 +101,7 @@ class _Action:
         self.name = local_name(iri)
         self.what = f"action {self.name}"
 
-    def read(self) -> Action:
+    def read(self) -> soap.Action:
         params = self.parameters()
         self.variables = {p.type: p.name for p in params}
         pre = self.ind.one_linked(self.iri, n.PRECONDITION, self.what)
@@ -123,14 +109,14 @@ class _Action:
         conditions = [self.condition(m) for _, m in self.ind.links(pre)]
         effects = [self.effect(m) for _, m in self.ind.links(eff)]
         try:
-            return Action(self.name, params,
-                          tuple(sorted(set(conditions), key=condition_key)),
-                          tuple(sorted(set(effects), key=effect_key)),
-                          iri=self.iri, comment=self.ind.description(self.iri))
+            return soap.Action(self.name, params,
+                               tuple(sorted(set(conditions), key=soap.condition_key)),
+                               tuple(sorted(set(effects), key=soap.effect_key)),
+                               iri=self.iri, comment=self.ind.description(self.iri))
         except ValueError as e:
             raise ModelError(str(e), self.ind.where(self.iri)) from None
 
-    def parameters(self) -> tuple[Parameter, ...]:
+    def parameters(self) -> tuple[soap.Parameter, ...]:
         sets = self.ind.linked(self.iri, n.PARAMETER_SET)
         if not sets:
             raise ModelError(f"{self.what} has no ActionParameterSet; its parameters are "
@@ -150,7 +136,7 @@ class _Action:
             raise ModelError(f"{self.what} has two parameters of class {repeated[0]}; NIST's "
                              "dialect binds predicates to parameters by class, so each class "
                              "may appear once", self.ind.where(self.iri))
-        return tuple(Parameter(t.lower(), t) for t in types)
+        return tuple(soap.Parameter(t.lower(), t) for t in types)
 
     def bind(self, types: tuple[str, ...], iri: str) -> tuple[str, ...]:
         """The action's variables for the classes a predicate or function names."""
@@ -168,25 +154,25 @@ class _Action:
             args.append(var)
         return tuple(args)
 
-    def atom(self, predicate: str) -> Atom:
+    def atom(self, predicate: str) -> soap.Atom:
         params = parameter_types(self.ind, predicate, n.PREDICATE_REFERENCE, n.PREDICATE_TARGET,
                                  f"predicate {local_name(predicate)}")
-        return Atom(local_name(predicate), self.bind(params, predicate))
+        return soap.Atom(local_name(predicate), self.bind(params, predicate))
 
-    def term(self, function: str) -> FunctionTerm:
+    def term(self, function: str) -> soap.FunctionTerm:
         params = parameter_types(self.ind, function, n.FUNCTION_REFERENCE, n.FUNCTION_TARGET,
                                  f"function {local_name(function)}")
-        return FunctionTerm(local_name(function), self.bind(params, function))
+        return soap.FunctionTerm(local_name(function), self.bind(params, function))
 
-    def literal(self, member: str) -> Literal | None:
+    def literal(self, member: str) -> soap.Literal | None:
         if self.ind.is_a(member, n.POSITIVE):
-            return Literal(self.atom(member), True)
+            return soap.Literal(self.atom(member), True)
         if self.ind.is_a(member, n.NEGATIVE):
             positive = self.ind.one_linked(member, n.POSITIVE, "NegativePredicate")
-            return Literal(self.atom(positive), False)
+            return soap.Literal(self.atom(positive), False)
         return None
 
-    def condition(self, member: str) -> Condition:
+    def condition(self, member: str) -> soap.Condition:
         found = self.literal(member)
         if found is not None:
             return found
@@ -195,21 +181,21 @@ class _Action:
         raise self._unknown(member, "a Precondition holds predicates and FunctionBool "
                                     "comparisons")
 
-    def effect(self, member: str) -> EffectItem:
+    def effect(self, member: str) -> soap.EffectItem:
         found = self.literal(member)
         if found is not None:
             return found
         if self.ind.is_a(member, n.OPERATION):
             update = self.ind.text(member, n.OPERATION_EXPRESSION, "FunctionOperation")
-            if update not in UPDATES:
+            if update not in soap.UPDATES:
                 raise ModelError(f"FunctionOperation Expression {update!r} is not one of "
-                                 f"{', '.join(UPDATES)}", self.ind.where(member))
+                                 f"{', '.join(soap.UPDATES)}", self.ind.where(member))
             value = self.ind.number(member, n.OPERATION_VALUE, "FunctionOperation")
             function = self.ind.one_linked(member, n.FUNCTION, "FunctionOperation")
-            return NumericEffect(update, self.term(function), value)
+            return soap.NumericEffect(update, self.term(function), value)
         raise self._unknown(member, "an Effect holds predicates and FunctionOperations")
 
-    def comparison(self, member: str) -> Comparison:
+    def comparison(self, member: str) -> soap.Comparison:
         comparator = self._comparator(member)
         sides = {local_name(p)[-3:]: o for p, o in self.ind.links(member)
                  if self.ind.is_a(o, n.FUNCTION)}
@@ -217,14 +203,14 @@ class _Action:
         if first is None:
             raise ModelError("comparison has no function F1", self.ind.where(member))
         if self.ind.is_a(member, n.TO_DECIMAL):
-            right: FunctionTerm | Number = self.ind.number(member, n.DECIMAL, "comparison")
+            right: soap.FunctionTerm | Number = self.ind.number(member, n.DECIMAL, "comparison")
         else:
             second = sides.get(n.SECOND_FUNCTION)
             if second is None:
                 raise ModelError("FunctionToFunction comparison has no function F2",
                                  self.ind.where(member))
             right = self.term(second)
-        return Comparison(comparator, self.term(first), right)
+        return soap.Comparison(comparator, self.term(first), right)
 
     def _comparator(self, member: str) -> str:
         found = {op for t in self.ind.graph.types(member)
