@@ -6,17 +6,7 @@ from kitcomp.errors import ModelError
 from kitcomp.loaders import vocab as v
 from kitcomp.loaders.graph import RDF, Graph, Lit, is_blank, local_name
 from kitcomp.loaders.schema import Schema
-from kitcomp.model.spatial import (
-    AllOf,
-    AnyOf,
-    AxisTest,
-    Formula,
-    Negation,
-    RelationUse,
-    Shift,
-    SpatialDef,
-    SpatialModel,
-)
+from kitcomp.model import spatial
 
 _RESTRICTION_FILLER = {
     "converse": v.SOME_VALUES_FROM,
@@ -53,29 +43,29 @@ class _Reader:
             if c != v.INTERMEDIATE_RELATION and schema.is_subclass(c, v.INTERMEDIATE_RELATION)
         }
 
-    def named(self, iri: str, where: str) -> Formula:
+    def named(self, iri: str, where: str) -> spatial.Formula:
         axis = _annotation(self.graph, iri, v.RCC8_AXIS)
         relation = _annotation(self.graph, iri, v.RCC8_RELATION)
         if axis or relation:
             try:
-                return AxisTest(local_name(iri), axis, relation)
+                return spatial.AxisTest(local_name(iri), axis, relation)
             except ValueError as e:
                 raise ModelError(f"RCC8 relation class: {e}", self.schema.where(iri)) from None
         if iri in self.relations:
-            return RelationUse(local_name(iri))
+            return spatial.RelationUse(local_name(iri))
         raise ModelError(
             f"spatial formula uses <{iri}>, which is neither an RCC8_Relation class (with "
             "hasRCC8_Axis and hasRCC8_Relation) nor an Intermediate_State_Relation",
             where,
         )
 
-    def formula(self, node: str, where: str, depth: int = 0) -> Formula:
+    def formula(self, node: str, where: str, depth: int = 0) -> spatial.Formula:
         if depth > 64:
             raise ModelError("spatial formula nested too deeply (a cycle?)", where)
         if not is_blank(node):
             return self.named(node, where)
         g = self.graph
-        for prop, build in ((v.INTERSECTION_OF, AllOf), (v.UNION_OF, AnyOf)):
+        for prop, build in ((v.INTERSECTION_OF, spatial.AllOf), (v.UNION_OF, spatial.AnyOf)):
             heads = g.objects(node, prop)
             if heads:
                 members = _list(g, str(heads[0]), where)
@@ -88,10 +78,10 @@ class _Reader:
                     else items[0]
         complement = g.objects(node, v.COMPLEMENT_OF)
         if complement:
-            return Negation(self.formula(str(complement[0]), where, depth + 1))
+            return spatial.Negation(self.formula(str(complement[0]), where, depth + 1))
         return self.shift(node, where, depth)
 
-    def shift(self, node: str, where: str, depth: int) -> Formula:
+    def shift(self, node: str, where: str, depth: int) -> spatial.Formula:
         g = self.graph
         props = [str(p) for p in g.objects(node, v.ON_PROPERTY)]
         if len(props) != 1 or not props[0].startswith(v.SOAP):
@@ -105,27 +95,27 @@ class _Reader:
             expected = "someValuesFrom" if filler_prop == v.SOME_VALUES_FROM else "allValuesFrom"
             raise ModelError(f"restriction on {kind} in a spatial formula needs one "
                              f"{expected if filler_prop else 'known property'}", where)
-        return Shift(kind, self.formula(str(fillers[0]), where, depth + 1))
+        return spatial.Shift(kind, self.formula(str(fillers[0]), where, depth + 1))
 
-    def definition(self, iri: str) -> SpatialDef | None:
+    def definition(self, iri: str) -> spatial.SpatialDef | None:
         found = [str(o) for o in self.graph.objects(iri, v.EQUIVALENT_CLASS)]
         if not found:
             return None
         where = self.schema.where(iri)
         if len(found) > 1:
             raise ModelError(f"{len(found)} owl:equivalentClass formulas; one needed", where)
-        return SpatialDef(local_name(iri), self.formula(found[0], where),
-                          self.schema.comments.get(iri, ""))
+        return spatial.SpatialDef(local_name(iri), self.formula(found[0], where),
+                                  self.schema.comments.get(iri, ""))
 
 
-def read_spatial(schema: Schema) -> SpatialModel:
+def read_spatial(schema: Schema) -> spatial.SpatialModel:
     """Every intermediate relation and every predicate kind with an owl:equivalentClass formula."""
     reader = _Reader(schema)
     relations = [d for d in map(reader.definition, sorted(reader.relations)) if d is not None]
     predicates = [d for d in map(reader.definition, sorted(schema.predicates)) if d is not None]
     _check_acyclic(relations, schema)
     try:
-        return SpatialModel(
+        return spatial.SpatialModel(
             tuple(sorted(relations, key=lambda d: d.name)),
             tuple(sorted(predicates, key=lambda d: d.name)),
         )
@@ -133,10 +123,8 @@ def read_spatial(schema: Schema) -> SpatialModel:
         raise ModelError(str(e), schema.graph.source) from None
 
 
-def _check_acyclic(relations: list[SpatialDef], schema: Schema) -> None:
-    from kitcomp.model.spatial import uses
-
-    graph = {d.name: uses(d.formula) for d in relations}
+def _check_acyclic(relations: list[spatial.SpatialDef], schema: Schema) -> None:
+    graph = {d.name: spatial.uses(d.formula) for d in relations}
     state: dict[str, int] = {}
 
     def visit(name: str, path: list[str]) -> None:

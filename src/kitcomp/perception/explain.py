@@ -13,16 +13,7 @@ from typing import Any
 import numpy as np
 
 from kitcomp.geometry import RCC8, Direction, describe, gap_1d, gaps_between
-from kitcomp.model.spatial import (
-    AllOf,
-    AnyOf,
-    AxisTest,
-    Formula,
-    Negation,
-    RelationUse,
-    Shift,
-    starts_with_quantifier,
-)
+from kitcomp.model import spatial
 from kitcomp.perception.evaluate import AXIS, Evaluator
 
 MAX_DEPTH = 8
@@ -74,7 +65,7 @@ def explain(ev: Evaluator, predicate: str, args: tuple[str, ...]) -> Explanation
     a = ev.index_of(args[:1])[0]
     if len(args) == 2:
         b = ev.index_of(args[1:])[0]
-    elif starts_with_quantifier(f):
+    elif spatial.starts_with_quantifier(f):
         b = a
     else:
         row = ev.block(f, np.array([a], dtype=np.intp), ev.every)[0].copy()
@@ -88,7 +79,7 @@ def explain(ev: Evaluator, predicate: str, args: tuple[str, ...]) -> Explanation
     return replace(node, relation=name)
 
 
-def _no_witness(ev: Evaluator, predicate: str, f: Formula, a: int) -> Explanation:
+def _no_witness(ev: Evaluator, predicate: str, f: spatial.Formula, a: int) -> Explanation:
     others = [b for b in range(ev.count) if b != a]
     note = f"no other object y makes it hold (checked {len(others)})"
     closest: tuple[Explanation, ...] = ()
@@ -102,13 +93,13 @@ def _no_witness(ev: Evaluator, predicate: str, f: Formula, a: int) -> Explanatio
                        children=closest)
 
 
-def _node(ev: Evaluator, f: Formula, a: int, b: int, depth: int) -> Explanation:
+def _node(ev: Evaluator, f: spatial.Formula, a: int, b: int, depth: int) -> Explanation:
     base = Explanation(_label(f), ev.value(f, a, b), (ev.names[a], ev.names[b]))
-    if isinstance(f, AxisTest):
+    if isinstance(f, spatial.AxisTest):
         return _axis_node(ev, base, f, a, b)
     if depth > MAX_DEPTH:
         return base
-    if isinstance(f, RelationUse):
+    if isinstance(f, spatial.RelationUse):
         formula = ev.knowledge.spatial.relation(f.name).formula
         node = _named(base, f.name, _node(ev, formula, a, b, depth + 1))
         declared = ev.declared(f.name, a, b)
@@ -117,32 +108,33 @@ def _node(ev: Evaluator, f: Formula, a: int, b: int, depth: int) -> Explanation:
         wins = "the file" if ev.trust == "declared" else "the geometry"
         return replace(node, note=f"declared {declared.kind} {ev.names[b]} by the file; the "
                                   f"geometry says no; {wins} wins")
-    if isinstance(f, AllOf | AnyOf):
+    if isinstance(f, spatial.AllOf | spatial.AnyOf):
         children = tuple(_node(ev, i, a, b, depth + 1) for i in f.items)
         return _collapse(replace(base, children=children))
-    if isinstance(f, Negation):
+    if isinstance(f, spatial.Negation):
         inner = _node(ev, f.item, a, b, depth + 1)
         if inner.actual:
             return replace(inner, relation=f"not {inner.relation}", holds=base.holds)
         return replace(base, children=(inner,))
-    assert isinstance(f, Shift)
+    assert isinstance(f, spatial.Shift)
     return _shift_node(ev, base, f, a, b, depth)
 
 
-def _label(f: Formula) -> str:
-    if isinstance(f, AxisTest | RelationUse):
+def _label(f: spatial.Formula) -> str:
+    if isinstance(f, spatial.AxisTest | spatial.RelationUse):
         return f.name
-    if isinstance(f, AllOf):
+    if isinstance(f, spatial.AllOf):
         return "all of"
-    if isinstance(f, AnyOf):
+    if isinstance(f, spatial.AnyOf):
         return "any of"
-    if isinstance(f, Negation):
+    if isinstance(f, spatial.Negation):
         return "not"
-    assert isinstance(f, Shift)
+    assert isinstance(f, spatial.Shift)
     return f"{f.kind} {f.of}" if f.of else f.kind
 
 
-def _axis_node(ev: Evaluator, base: Explanation, f: AxisTest, a: int, b: int) -> Explanation:
+def _axis_node(ev: Evaluator, base: Explanation, f: spatial.AxisTest, a: int,
+               b: int) -> Explanation:
     axis = AXIS[f.axis]
     gap = gap_1d(float(ev.lo[a, axis]), float(ev.hi[a, axis]),
                  float(ev.lo[b, axis]), float(ev.hi[b, axis]))
@@ -172,7 +164,7 @@ def _collapse(node: Explanation) -> Explanation:
     return node
 
 
-def _shift_node(ev: Evaluator, base: Explanation, f: Shift, a: int, b: int,
+def _shift_node(ev: Evaluator, base: Explanation, f: spatial.Shift, a: int, b: int,
                 depth: int) -> Explanation:
     if f.kind == "converse":
         return replace(base, children=(_node(ev, f.body, b, a, depth + 1),))
