@@ -44,6 +44,13 @@ def _positive(kind: str, field: str, value: float) -> None:
         raise GeometryError(field, f"{kind} {field} must be positive, got {value:g}")
 
 
+def _check_solid(kind: str, sizes: dict[str, float], base: float) -> None:
+    """A box's or cylinder's sizes positive and its base finite; the first that is not is named."""
+    for name, value in sizes.items():
+        _positive(kind, name, value)
+    _finite(kind, "base", base)
+
+
 @dataclass(frozen=True)
 class Box:
     """A box: origin in the middle of the bottom face, X along the length, Z up."""
@@ -54,10 +61,8 @@ class Box:
     base: float = 0.0
 
     def __post_init__(self) -> None:
-        _positive("box", "length", self.length)
-        _positive("box", "width", self.width)
-        _positive("box", "height", self.height)
-        _finite("box", "base", self.base)
+        _check_solid("box", {"length": self.length, "width": self.width, "height": self.height},
+                     self.base)
 
     def corners(self) -> NDArray[np.float64]:
         """The 8 corners (8, 3) in the box's own frame."""
@@ -82,9 +87,7 @@ class Cylinder:
     base: float = 0.0
 
     def __post_init__(self) -> None:
-        _positive("cylinder", "radius", self.radius)
-        _positive("cylinder", "height", self.height)
-        _finite("cylinder", "base", self.base)
+        _check_solid("cylinder", {"radius": self.radius, "height": self.height}, self.base)
 
     def world_bounds(self, transform: NDArray[np.float64]) -> Bounds:
         """Exact axis-aligned bounds of the cylinder under the 4x4 `transform`.
