@@ -334,6 +334,14 @@ MESH_OPTION = click.option(
          "paths); refused by default.")
 
 
+def cell_options(f: F) -> F:
+    """--trust, --json and --allow-mesh-outside, in that order: the options of a command that
+    reads a whole cell and its geometry."""
+    for decorate in (MESH_OPTION, JSON_OPTION, TRUST_OPTION):
+        f = decorate(f)
+    return f
+
+
 def mesh_outside() -> bool:
     """Whether the command was given --allow-mesh-outside."""
     ctx = click.get_current_context(silent=True)

@@ -10,10 +10,8 @@ import click
 
 from kitcomp.cli.common import (
     EXPLAIN_INIT_OPTION,
-    JSON_OPTION,
-    MESH_OPTION,
-    TRUST_OPTION,
     cell_command,
+    cell_options,
     echo_json,
     mesh_outside,
     origin_lines,
@@ -35,9 +33,7 @@ from kitcomp.errors import KitcompError, warn
 @click.option("-o", "--out", "out", type=OUTPUT, required=True,
               help="Folder for domain.pddl and problem.pddl.")
 @EXPLAIN_INIT_OPTION
-@TRUST_OPTION
-@JSON_OPTION
-@MESH_OPTION
+@cell_options
 @reported
 def compile_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
                     scene: Path | None, keep_unseen: bool, out: Path, explain_init: bool,

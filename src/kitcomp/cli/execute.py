@@ -12,12 +12,10 @@ import click
 from kitcomp.cli.common import (
     GOAL_OPTION,
     INIT_OPTION,
-    JSON_OPTION,
-    MESH_OPTION,
     SCENE_OVERRIDE,
-    TRUST_OPTION,
     Seconds,
     cell_command,
+    cell_options,
     command_cell,
     echo_json,
     load_plan,
@@ -77,9 +75,7 @@ POSE_NOISE_OPTION = click.option(
               help="Seconds the planner may run (without --plan).")
 @click.option("-o", "--out", "out", type=OUTPUT, required=True,
               help="Folder for the snapshots (and plan.txt).")
-@TRUST_OPTION
-@JSON_OPTION
-@MESH_OPTION
+@cell_options
 @reported
 def simulate_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
                      scene: Path | None, plan_file: Path | None, twin: str, fail: str | None,
@@ -228,9 +224,7 @@ MONITOR_EXIT = {"goal-reached": 0, "timeout": 4, "error": 5}
 @click.option("-o", "--out", "out", type=OUTPUT, required=True,
               help="Folder for report.json, report.txt, report.html and the world model "
                    "world.sqlite.")
-@TRUST_OPTION
-@JSON_OPTION
-@MESH_OPTION
+@cell_options
 @reported
 def monitor_command(paths: tuple[Path, ...], init: Path | None, goal: Path | None,
                     scenes_dir: Path | None, twin: str | None, fail: str | None,
@@ -382,9 +376,7 @@ def _step_picture(record: StepRecord, knowledge: Knowledge, classes: set[str]
                    "installed with kitcomp).")
 @click.option("--schema", type=click.Path(path_type=Path),
               help="Validate the program against this CRCL schema file instead.")
-@TRUST_OPTION
-@JSON_OPTION
-@MESH_OPTION
+@cell_options
 @reported
 def commands_command(plan_file: Path, paths: tuple[Path, ...], init: Path | None,
                      goal: Path | None, scene: Path | None, out: Path | None, validate: bool,
