@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from kitcomp.model import Compiled, FunctionTerm, Literal, NumericEffect
-from kitcomp.model.reason import Value
+from kitcomp.model.reason import Span, Value
 from kitcomp.planning.joins import INF, Facts, Row, Shape, objects_by_type, shape_of
 
 #: A row of a table: an object per slot, None for any object.
@@ -73,13 +73,11 @@ class Mover:
 
 @dataclass(frozen=True)
 class Reach:
-    """How far a term can move: its start, the most and least it can reach, and the steps that
-    raise or lower it."""
+    """How far a term can move: the least and the most it can reach (`span`, which names the
+    term), where it starts, and the steps that raise or lower it."""
 
-    term: FunctionTerm
+    span: Span
     start: Value
-    high: Value
-    low: Value
     raising: tuple[Mover, ...]
     lowering: tuple[Mover, ...]
 
@@ -289,7 +287,7 @@ class Counter:
         if self.ranges is not None:
             low_r, high_r = self.ranges.range(term.function, term.args)
             high, low = min(high, high_r), max(low, low_r)
-        return Reach(term, start, high, low, tuple(raising), tuple(lowering))
+        return Reach(Span(term, low, high), start, tuple(raising), tuple(lowering))
 
     def times(self, mover: Mover) -> Value:
         """How often the mover's steps can happen."""

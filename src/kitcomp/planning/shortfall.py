@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 from kitcomp.model import Atom, Comparison, FunctionTerm, Literal, NumericEffect
 from kitcomp.model.kitting import natural_key
-from kitcomp.model.reason import Bound, Reason, Span, Unreachable, Use, Value, magnitude
+from kitcomp.model.reason import Bound, Reason, Unreachable, Use, Value, magnitude
 from kitcomp.planning.bounds import Counter, Key, Mover, Reach, Table
 from kitcomp.planning.joins import Row, Shape
 
@@ -36,7 +36,7 @@ class Ask:
 
     def short(self) -> bool:
         """Whether the term cannot get there."""
-        r = self.reach
+        r = self.reach.span
         if self.rising:
             return r.high <= self.target if self.strict else r.high < self.target
         return r.low >= self.target if self.strict else r.low > self.target
@@ -85,13 +85,12 @@ def _single(counter: Counter, ask: Ask) -> Reason:
     r = ask.reach
     movers = r.raising if ask.rising else r.lowering
     if not movers:
-        return Unreachable(ask.goal, (), "unmoved", (Span(r.term, r.low, r.high),), r.term,
-                           ask.rising)
+        return Unreachable(ask.goal, (), "unmoved", (r.span,), r.span.term, ask.rising)
     mover = max(movers, key=lambda m: counter.times(m) > 0)
     limit, supply, objects = _limit(counter, mover)
-    return Bound((ask.goal,), (r.term,), (ask.target,), (r.start,), (ask.target_term,),
-                 ask.target, r.high if ask.rising else r.low, ask.rising, mover.shape.name,
-                 _step(mover), limit, supply, objects)
+    return Bound((ask.goal,), (r.span.term,), (ask.target,), (r.start,), (ask.target_term,),
+                 ask.target, r.span.high if ask.rising else r.span.low, ask.rising,
+                 mover.shape.name, _step(mover), limit, supply, objects)
 
 
 def _step(mover: Mover) -> Value:
@@ -115,7 +114,7 @@ def _shared(counter: Counter, asks: Sequence[Ask]) -> Bound | None:
                                    only.amount, ask.rising)
         movers.setdefault(key, (only, rows[0]))
         group = groups.setdefault(key, {})
-        term = ask.reach.term
+        term = ask.reach.span.term
         if term not in group or _need(ask) > _need(group[term]):
             group[term] = ask
     for key, members in groups.items():
@@ -129,7 +128,7 @@ def _shared(counter: Counter, asks: Sequence[Ask]) -> Bound | None:
         if needed > reachable:
             asks_in = sorted(members.values(), key=lambda a: asks.index(a))
             limit, count, objects = _limit(counter, mover)
-            terms = tuple(a.reach.term for a in asks_in)
+            terms = tuple(a.reach.span.term for a in asks_in)
             return Bound(tuple(a.goal for a in asks_in), terms,
                          tuple(a.target for a in asks_in),
                          tuple(a.reach.start for a in asks_in),
@@ -154,7 +153,7 @@ def _only_mover(ask: Ask) -> Mover | None:
         return None
     mover = movers[0]
     same = [e for e in mover.shape.action.effect
-            if isinstance(e, NumericEffect) and e.term.function == r.term.function]
+            if isinstance(e, NumericEffect) and e.term.function == r.span.term.function]
     return mover if len(same) == 1 else None
 
 
