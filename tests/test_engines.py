@@ -4,6 +4,8 @@ a planner runs, time limits, and engines added with one registry line."""
 from __future__ import annotations
 
 import importlib.util
+import os
+import time
 from dataclasses import replace
 from pathlib import Path
 
@@ -264,6 +266,32 @@ def test_enhsp_classes_are_loaded_from_an_archive_made_once(
     monkeypatch.setenv("HOME", str(tmp_path / "home"))
     assert plan(a2b2c1).status == "solved"
     assert not (tmp_path / "home").exists()
+
+
+@pytest.mark.slow
+@needs_java
+def test_class_archives_do_not_pile_up(a2b2c1: Compiled, tmp_path: Path,
+                                       monkeypatch: pytest.MonkeyPatch) -> None:
+    """Each new environment makes an archive of its own (about 3 MB): the oldest go."""
+    from kitcomp.planning.java import MAX_ARCHIVES, STALE_SECONDS
+
+    cache = tmp_path / "cache"
+    cache.mkdir()
+    now = time.time()
+    old = [cache / f"classes-enhsp-old{n}.jsa" for n in range(MAX_ARCHIVES + 1)]
+    for n, path in enumerate(old):
+        path.write_bytes(b"x")
+        os.utime(path, (now - 1000 + n, now - 1000 + n))
+    stale, fresh = cache / "classes-enhsp-x.1.tmp", cache / "classes-enhsp-y.2.tmp"
+    for path, age in ((stale, STALE_SECONDS + 60), (fresh, 60)):
+        path.write_bytes(b"x")
+        os.utime(path, (now - age, now - age))
+    monkeypatch.setenv("KITCOMP_CACHE", str(cache))
+    assert plan(a2b2c1).status == "solved"
+    left = sorted(p.name for p in cache.glob("classes-*.jsa"))
+    assert len(left) == MAX_ARCHIVES
+    assert not old[0].exists() and not old[1].exists() and old[2].exists()
+    assert not stale.exists() and fresh.exists()
 
 
 @needs_java

@@ -19,6 +19,7 @@ import os
 import re
 import shutil
 import subprocess
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -40,6 +41,11 @@ JVM_OPTIONS = ("-XX:+UseSerialGC",)
 #: docs/planning.md).
 QUICK_JVM_OPTIONS = ("-XX:TieredStopAtLevel=1",)
 QUICK_PROBLEM_BYTES = 24_000
+#: Class archives kept (each about 3 MB; every installation of a Java or of ENHSP's jar, a new
+#: virtual environment for one, makes its own): beyond this many the oldest made go.
+MAX_ARCHIVES = 8
+#: An archive still being written after this long (s) was left by a JVM that was killed.
+STALE_SECONDS = 24 * 3600
 
 _VERSION = re.compile(r'version "(\d+)(?:\.(\d+))?')
 _RELEASE = re.compile(r'^JAVA_VERSION="(\d+)(?:\.(\d+))?', re.MULTILINE)
@@ -118,6 +124,7 @@ class ClassArchive:
         try:
             if self.made.is_file() and self.made.stat().st_size > 0:
                 os.replace(self.made, self.final)
+                prune_archives(self.final.parent)
             elif exited:
                 self.final.with_suffix(".none").touch()
         except OSError:
@@ -125,6 +132,23 @@ class ClassArchive:
         finally:
             with contextlib.suppress(OSError):
                 self.made.unlink(missing_ok=True)
+
+
+def prune_archives(folder: Path) -> None:
+    """Beyond MAX_ARCHIVES class archives in `folder` the oldest made are removed, and so are
+    archives left half written a day ago."""
+    try:
+        entries = [(e.stat().st_mtime, Path(e.path)) for e in os.scandir(folder)
+                   if e.name.startswith("classes-")]
+    except OSError:
+        return
+    archives = sorted((e for e in entries if e[1].suffix == ".jsa"), reverse=True)
+    stale = time.time() - STALE_SECONDS
+    gone = [path for _, path in archives[MAX_ARCHIVES:]]
+    gone += [path for made, path in entries if path.suffix == ".tmp" and made < stale]
+    for path in gone:
+        with contextlib.suppress(OSError):
+            path.unlink()
 
 
 def class_archive(java: str, jar: Path, options: tuple[str, ...]) -> ClassArchive:
