@@ -37,6 +37,19 @@ def test_lifted_model_matches_reviewed_golden_files(model: Compiled) -> None:
     assert kitcomp.emit_problem(lifted) == (golden / "problem.pddl").read_text()
 
 
+def test_a_count_no_member_can_be_in_has_no_value_unless_the_planner_needs_it(
+        model: Compiled) -> None:
+    from kitcomp.planning.lifted import abstraction
+
+    left = dict(abstraction(model).lifted.problem.values)
+    every = dict(abstraction(model, undefined=False).lifted.problem.values)
+    assert set(left) < set(every)
+    assert all(every[t] == 0 for t in set(every) - set(left))
+    assert len(every) - len(left) == 24 + 6 + 6  # found and located, held, located
+    assert all(t.args[1] == t.args[0].replace("_1", "_tray") for t in left
+               if t.function == "count-part-location-partstray")
+
+
 def test_output_is_byte_identical_across_loads(model: Compiled) -> None:
     again = kitcomp.load(EXAMPLE)
     assert kitcomp.emit_domain(again) == kitcomp.emit_domain(model)

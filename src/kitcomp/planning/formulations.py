@@ -162,7 +162,7 @@ def per_kit(request: Request, model: Compiled, ab: Abstraction | None, config: C
 def _counted(request: Request, model: Compiled) -> tuple[Abstraction | None, str]:
     """The counted model, or why it cannot be planned."""
     try:
-        ab = abstraction(model)
+        ab = abstraction(model, "undefined-values" in request.engine.supports())
     except PlanningError as e:
         return None, str(e)
     refused = refusal(request.engine.name, request.engine.supports(), needs(ab.lifted))

@@ -80,9 +80,20 @@ class _Names:
     counts: dict[Pattern, str]        # pattern -> its count function
     shadows: dict[str, str]           # goal predicate over members -> its count function
 
+    def held(self, function: str) -> Pattern:
+        """The local predicates a count function's members hold (its arguments after the token
+        are their other objects, in this order)."""
+        found = [p for p, fn in self.counts.items() if fn == function]
+        found += [(p,) for p, fn in self.shadows.items() if fn == function]
+        return found[0]
 
-def abstraction(model: Compiled) -> Abstraction:
-    """The lifted model of `model`; PlanningError when counting does not apply."""
+
+def abstraction(model: Compiled, undefined: bool = True) -> Abstraction:
+    """The lifted model of `model`; PlanningError when counting does not apply. With
+    `undefined`, a count no member can ever be counted in (a part found in another type's
+    tray) is left without a value: the problem is smaller (a kit of the 10,000-part order: 9 kB
+    instead of 114 kB, so ENHSP runs with its small-problem options); without, every count has
+    one, for a planner that needs every value stated."""
     domain, problem = model.domain, model.problem
     cls = member_class(model)
     members = below(domain, cls)
@@ -112,7 +123,7 @@ def abstraction(model: Compiled) -> Abstraction:
         functions=tuple(sorted(functions, key=lambda f: f.name)),
         actions=tuple(sorted(actions, key=lambda a: a.name)))
     lifted_problem = _lifted_problem(model, groups, token_of, initial, names, local,
-                                     {f.name: f.params[1:] for f in count_defs})
+                                     {f.name: f.params[1:] for f in count_defs}, undefined)
     return Abstraction(model, Compiled(lifted_domain, lifted_problem), cls, groups, token_of,
                        local, named)
 
@@ -191,7 +202,8 @@ def _count_functions(domain: soap.Domain, cls: str, names: _Names,
 def _lifted_problem(model: Compiled, groups: dict[str, tuple[str, ...]],
                     token_of: dict[str, str],
                     initial: dict[str, tuple[Pattern, tuple[str, ...]]], names: _Names,
-                    local: dict[str, int], others: dict[str, tuple[str, ...]]) -> Problem:
+                    local: dict[str, int], others: dict[str, tuple[str, ...]],
+                    undefined: bool) -> Problem:
     problem, domain = model.problem, model.domain
     kept = [o for o in problem.objects if o.name not in token_of or o.name in groups]
     plain = {soap.Atom(a.predicate, tuple(token_of.get(x, x) for x in a.args))
@@ -204,11 +216,15 @@ def _lifted_problem(model: Compiled, groups: dict[str, tuple[str, ...]],
             counts[_shadow(names, atom, token_of, local)] += 1
     values: dict[soap.FunctionTerm, Number] = dict(problem.values)
     tokens = sorted(groups)
+    can = _can_hold(model, token_of, local, kept) if undefined else None
+    arity = {p: len(domain.predicate(p).params) for p in local}
     for fn, params in others.items():
+        held = names.held(fn)
         for args in _ground_args(domain, kept, params):
             for token in tokens:
                 term = soap.FunctionTerm(fn, (token, *args))
-                values[term] = counts.get(term, 0)
+                if term in counts or _may_hold(can, held, arity, token, args):
+                    values[term] = counts.get(term, 0)
         if len(values) > MAX_VALUES:
             raise PlanningError(f"the counted formulation does not apply: more than "
                                 f"{MAX_VALUES:,} counts")
@@ -222,6 +238,111 @@ def _shadow(names: _Names, atom: soap.Atom, token_of: dict[str, str],
     position = local[atom.predicate]
     rest = atom.args[:position] + atom.args[position + 1:]
     return soap.FunctionTerm(names.shadows[atom.predicate], (token_of[atom.args[position]], *rest))
+
+
+#: Per local predicate, the (token, other object) pairs it can ever hold for a member of the
+#: token's group (None for a unary predicate's other object).
+CanHold = dict[str, set[tuple[str, str | None]]]
+
+
+def _can_hold(model: Compiled, token_of: dict[str, str], local: dict[str, int],
+              kept: Sequence[KittingObject]) -> CanHold | None:
+    """What each local predicate can ever hold, over-approximated: what the init states, and
+    what an action adds for the objects that its preconditions over facts no action changes
+    allow (origin-part names the one tray a part can be found in). Members of one group have
+    the same such facts, so the token stands for them. None (no bound) where an action adds a
+    local fact of an object that is not one of its parameters, or between two members."""
+    domain, problem = model.domain, model.problem
+    can: CanHold = defaultdict(set)
+    for atom in problem.init:
+        if atom.predicate in local:
+            position = local[atom.predicate]
+            other = atom.args[1 - position] if len(atom.args) == 2 else None
+            can[atom.predicate].add((token_of[atom.args[position]], other))
+    changed = {e.atom.predicate for a in domain.actions for e in a.effect
+               if isinstance(e, soap.Literal)}
+    static = {a for a in problem.init if a.predicate not in changed}
+    candidates = _Candidates(domain, token_of, kept, local)
+    adding = [(action, e.atom) for action in domain.actions for e in action.effect
+              if isinstance(e, soap.Literal) and e.positive and e.atom.predicate in local]
+    size = -1
+    while size != sum(len(v) for v in can.values()):    # until nothing more can hold
+        size = sum(len(v) for v in can.values())
+        for action, atom in adding:
+            pairs = _added(action, atom, candidates, static, changed, can)
+            if pairs is None:
+                return None
+            can[atom.predicate] |= pairs
+    return can
+
+
+@dataclass(frozen=True)
+class _Candidates:
+    """The tokens and the other objects of the lifted problem, by type."""
+
+    domain: soap.Domain
+    token_of: dict[str, str]
+    kept: Sequence[KittingObject]
+    local: dict[str, int]
+
+    def of(self, type_name: str, tokens: bool) -> list[str]:
+        return [o.name for o in self.kept if (o.name in self.token_of) == tokens
+                and self.domain.is_subtype(o.type, type_name)]
+
+
+def _added(action: soap.Action, atom: soap.Atom, candidates: _Candidates,
+           static: set[soap.Atom], changed: set[str], can: CanHold
+           ) -> set[tuple[str, str | None]] | None:
+    """The (token, other) pairs `action` can add the local `atom` for, under its preconditions
+    that name only the atom's parameters: over static facts as the init states them, over
+    local facts as `can` has them so far (None: not bounded)."""
+    types = {p.name: p.type for p in action.parameters}
+    if any(a not in types for a in atom.args):
+        return None
+    position = candidates.local[atom.predicate]
+    member = atom.args[position]
+    other = atom.args[1 - position] if len(atom.args) == 2 else None
+    others: list[str | None] = [None]
+    if other is not None:
+        if candidates.of(types[other], tokens=True):
+            return None     # a fact between two members: not bounded here
+        others = list(candidates.of(types[other], tokens=False))
+    checks = [c.atom for c in action.precondition if isinstance(c, soap.Literal)
+              and c.positive and set(c.atom.args) <= {member, other}
+              and (c.atom.predicate not in changed or c.atom.predicate in candidates.local)]
+    found: set[tuple[str, str | None]] = set()
+    for token in candidates.of(types[member], tokens=True):
+        for o in others:
+            binding = {member: token}
+            if other is not None and o is not None:
+                binding[other] = o
+            if all(_holds(c, binding, static, can, candidates.local) for c in checks):
+                found.add((token, o))
+    return found
+
+
+def _holds(condition: soap.Atom, binding: dict[str, str], static: set[soap.Atom],
+           can: CanHold, local: dict[str, int]) -> bool:
+    args = tuple(binding[x] for x in condition.args)
+    if condition.predicate not in local:
+        return soap.Atom(condition.predicate, args) in static
+    position = local[condition.predicate]
+    other = args[1 - position] if len(args) == 2 else None
+    return (args[position], other) in can.get(condition.predicate, set())
+
+
+def _may_hold(can: CanHold | None, held: Pattern, arity: dict[str, int], token: str,
+              args: tuple[str, ...]) -> bool:
+    """Whether members of `token`'s group can hold `held` with the other objects `args` (one
+    per binary predicate, in order)."""
+    if can is None:
+        return True
+    rest = iter(args)
+    for predicate in held:
+        other = next(rest) if arity[predicate] == 2 else None
+        if (token, other) not in can.get(predicate, set()):
+            return False
+    return True
 
 
 def _ground_args(domain: soap.Domain, objects: Sequence[KittingObject],
