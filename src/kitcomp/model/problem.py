@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from itertools import pairwise
+from typing import Any
 
 from kitcomp.model.kitting import KittingObject
 from kitcomp.model.numbers import Number, exact
@@ -23,13 +25,11 @@ class Problem:
     _types: dict[str, str] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        names = [o.name for o in self.objects]
-        if names != sorted(set(names)):
+        if not _increasing([o.name for o in self.objects]):
             raise ValueError("problem objects must be unique and sorted by name")
-        if list(self.init) != sorted(set(self.init)):
+        if not _increasing([(a.predicate, a.args) for a in self.init]):
             raise ValueError("init facts must be unique and sorted")
-        terms = [t for t, _ in self.values]
-        if terms != sorted(set(terms)):
+        if not _increasing([(t.function, t.args) for t, _ in self.values]):
             raise ValueError("numeric init values must be unique per term and sorted")
         if not self.goal:
             raise ValueError(f"problem {self.name} has an empty goal")
@@ -87,3 +87,8 @@ class Compiled:
                 raise ValueError(f"init value {term.equals_text(value)} uses {wrong}")
         for g in self.problem.goal:
             self.domain.check_use(g, f"goal condition {g.text()}")
+
+
+def _increasing(keys: list[Any]) -> bool:
+    """Whether `keys` are strictly increasing (sorted and unique): one pass, no sort."""
+    return all(a < b for a, b in pairwise(keys))
