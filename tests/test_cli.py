@@ -25,6 +25,18 @@ def test_help_imports_no_heavy_library() -> None:
     assert out.stdout.strip().splitlines()[-1] == "[]"
 
 
+def test_import_kitcomp_loads_the_api_when_first_used() -> None:
+    """`import kitcomp` (every command imports it) costs no loader: `kitcomp plan` starts its
+    planner's JVM before the cell's modules are imported."""
+    code = ("import sys, kitcomp\n"
+            "before = [m for m in ('kitcomp.api', 'numpy') if m in sys.modules]\n"
+            f"model = kitcomp.load({str(EXAMPLE)!r})\n"
+            "from kitcomp import emit_domain\n"
+            "print(before, 'kitcomp.api' in sys.modules, emit_domain(model)[:8])")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[] True (define"
+
+
 def test_compile_a_cell_folder(runner: CliRunner, tmp_path: Path) -> None:
     result = runner.invoke(main, ["compile", str(EXAMPLE), "-o", str(tmp_path / "out")])
     assert result.exit_code == 0, result.output

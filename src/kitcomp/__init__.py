@@ -10,8 +10,16 @@ PDDL domain and problem files.
 
 from __future__ import annotations
 
-from kitcomp.api import emit_domain, emit_problem, load, load_cell, write_pddl
+from typing import TYPE_CHECKING
+
 from kitcomp.errors import KitcompError, LoadError, ModelError
+
+if TYPE_CHECKING:
+    from kitcomp.api import emit_domain, emit_problem, load, load_cell, write_pddl
+
+#: The API's names, imported when first used: `import kitcomp` (and with it every command of
+#: the command line) does not pay for the loaders and numpy until a cell is loaded.
+_API = ("emit_domain", "emit_problem", "load", "load_cell", "write_pddl")
 
 __all__ = [
     "KitcompError",
@@ -24,3 +32,13 @@ __all__ = [
     "write_pddl",
 ]
 __version__ = "0.1.0"
+
+
+def __getattr__(name: str) -> object:
+    if name in _API:
+        from kitcomp import api
+
+        value = getattr(api, name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'kitcomp' has no attribute {name!r}")
