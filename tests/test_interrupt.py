@@ -63,6 +63,7 @@ def test_stopping_kitcomp_stops_its_planner(stop: signal.Signals, tmp_path: Path
             os.kill(pid, signal.SIGKILL)
         proc.communicate()
         pytest.fail(f"kitcomp went on for 30 s after {stop.name}")
+    assert proc.returncode == 128 + stop, proc.stderr  # 130 for Ctrl-C, 143 for SIGTERM
     deadline = time.monotonic() + 10
     while _java_children(mark, proc.pid) and time.monotonic() < deadline:
         time.sleep(0.2)

@@ -4,7 +4,8 @@ Exit status: 0 success; 1 a checked predicate does not hold (check-predicates), 
 proven unsolvable (plan) or a monitored run stopped short; 2 bad input (one line on stderr: where,
 and what is wrong); 3 an internal error (a bug: please report it; KITCOMP_DEBUG=1 shows the
 traceback); 4 the planner timed out; 5 the planner failed; 141 the reader of the output went
-away (a closed pipe, as a shell reports a tool that SIGPIPE ended).
+away (a closed pipe, as a shell reports a tool that SIGPIPE ended); 130 interrupted (Ctrl-C),
+143 and 129 ended by SIGTERM or SIGHUP (the planner kitcomp ran is killed with it).
 """
 
 from __future__ import annotations

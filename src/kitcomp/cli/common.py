@@ -36,6 +36,10 @@ EXIT_INTERNAL = 3
 #: that SIGPIPE ended (128 + 13), and nothing on stderr.
 EXIT_BROKEN_PIPE = 141
 
+#: Ctrl-C (SIGINT): the status a shell gives a tool that SIGINT ended (128 + 2); SIGTERM and
+#: SIGHUP end kitcomp with 128 + their number too (143, 129).
+EXIT_INTERRUPTED = 130
+
 #: The exit status for each planner status: solved 0, unsolvable 1, time-out 4, error 5.
 PLAN_EXIT = {"solved": 0, "unsolvable": 1, "timeout": 4, "error": 5}
 
@@ -142,9 +146,9 @@ class Main(click.Group):
         except click.ClickException as e:
             click.echo(f"kitcomp: {' '.join(e.format_message().split())}", err=True)
             sys.exit(EXIT_BAD_INPUT)
-        except click.Abort:
-            click.echo("kitcomp: aborted", err=True)
-            sys.exit(EXIT_BAD_INPUT)
+        except click.Abort:  # Ctrl-C (click turns KeyboardInterrupt into Abort)
+            click.echo("kitcomp: interrupted", err=True)
+            sys.exit(EXIT_INTERRUPTED)
         except click.exceptions.Exit as e:
             sys.exit(e.exit_code)
 
