@@ -169,6 +169,24 @@ def test_a_bounded_search_proves_nothing(a2b2c1: Compiled, tmp_path: Path) -> No
 
 
 @needs_lpg
+def test_the_lifted_files_written_are_what_the_planner_was_given(tmp_path: Path) -> None:
+    """ENHSP reads a count left without a value (none can be reached); LPG gets every one."""
+    from click.testing import CliRunner
+
+    from kitcomp.cli import main
+
+    counts = {}
+    for planner in ("enhsp", "lpg"):
+        out = tmp_path / planner
+        done = CliRunner().invoke(main, ["plan", str(EXAMPLE), "--planner", planner, "-o",
+                                         str(out), "-q"])
+        assert done.exit_code == 0, done.output
+        text = (out / "lifted-problem.pddl").read_text()
+        counts[planner] = text.count("(count-found-part-and-part-location-partstray ")
+    assert counts == {"enhsp": 3, "lpg": 27}
+
+
+@needs_lpg
 def test_lpg_plans_and_its_plan_is_validated(a2b2c1: Compiled, tmp_path: Path) -> None:
     for formulation in ("faithful", "lifted"):
         result = plan(a2b2c1, "lpg", formulation=formulation)  # type: ignore[arg-type]
