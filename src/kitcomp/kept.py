@@ -19,6 +19,7 @@ import hashlib
 import importlib.util
 import os
 import threading
+from collections.abc import Iterable
 from pathlib import Path
 
 from kitcomp.resources import cache_folder
@@ -84,18 +85,18 @@ def keep(kind: str, key: str, data: bytes) -> None:
         path.parent.mkdir(parents=True, exist_ok=True)
         made.write_bytes(data)
         os.replace(made, path)  # whole or not at all: another process may be reading it
-        _prune(path.parent)
+        prune(path.parent.iterdir(), MAX_KEPT)
     except OSError:
         with contextlib.suppress(OSError):
             made.unlink()
 
 
-def _prune(folder: Path) -> None:
-    """The oldest files beyond MAX_KEPT removed."""
-    files = list(folder.iterdir())
-    if len(files) <= MAX_KEPT:
+def prune(files: Iterable[Path], most: int) -> None:
+    """The oldest of `files` (by modification time) beyond the `most` newest removed."""
+    files = list(files)
+    if len(files) <= most:
         return
-    for old in sorted(files, key=_age)[:-MAX_KEPT]:
+    for old in sorted(files, key=_age)[:-most]:
         with contextlib.suppress(OSError):
             old.unlink()
 

@@ -137,18 +137,14 @@ class ClassArchive:
 def prune_archives(folder: Path) -> None:
     """Beyond MAX_ARCHIVES class archives in `folder` the oldest made are removed, and so are
     archives left half written a day ago."""
-    try:
-        entries = [(e.stat().st_mtime, Path(e.path)) for e in os.scandir(folder)
-                   if e.name.startswith("classes-")]
-    except OSError:
-        return
-    archives = sorted((e for e in entries if e[1].suffix == ".jsa"), reverse=True)
+    from kitcomp.kept import prune
+
+    prune(folder.glob("classes-*.jsa"), MAX_ARCHIVES)
     stale = time.time() - STALE_SECONDS
-    gone = [path for _, path in archives[MAX_ARCHIVES:]]
-    gone += [path for made, path in entries if path.suffix == ".tmp" and made < stale]
-    for path in gone:
+    for path in folder.glob("classes-*.tmp"):
         with contextlib.suppress(OSError):
-            path.unlink()
+            if path.stat().st_mtime < stale:
+                path.unlink()
 
 
 def class_archive(java: str, jar: Path, options: tuple[str, ...]) -> ClassArchive:
