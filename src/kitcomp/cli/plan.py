@@ -241,7 +241,7 @@ def _write_plan(out: Path, pddl_plan: PlanResult, doc: dict[str, Any], model: Co
     from kitcomp.pddl.emit import write_domain, write_problem
     from kitcomp.pddl.names import Names
     from kitcomp.planning import registry
-    from kitcomp.planning.lifted import abstraction
+    from kitcomp.planning.formulations import counted_for
 
     def plan_json(f: TextIO) -> None:
         json.dump(doc, f, indent=2)
@@ -257,7 +257,7 @@ def _write_plan(out: Path, pddl_plan: PlanResult, doc: dict[str, Any], model: Co
         files.update(pddl(model, ""))
         # no lifted files when counting does not apply: the faithful problem was planned
         with contextlib.suppress(PlanningError):
-            if formulation == "lifted":  # as the planner was given it (kitcomp.planning.lifted)
-                undefined = "undefined-values" in registry.engine(pddl_plan.planner).supports()
-                files.update(pddl(abstraction(model, undefined).lifted, "lifted-"))
+            if formulation == "lifted":  # as the planner was given it
+                counted = counted_for(model, registry.engine(pddl_plan.planner))
+                files.update(pddl(counted.lifted, "lifted-"))
     return write_texts(out, files)

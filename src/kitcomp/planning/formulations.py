@@ -25,7 +25,7 @@ from kitcomp.errors import PlanningError
 from kitcomp.model import Compiled, PlanResult, PlanStep, Status
 from kitcomp.model.state import State
 from kitcomp.planning.decompose import Split, plan_per_kit, shared_condition, split_goal
-from kitcomp.planning.engine import Config, Formulation, needs, refusal
+from kitcomp.planning.engine import Config, Engine, Formulation, needs, refusal
 from kitcomp.planning.enhsp import ENHSP_PER_KIT_LIFTED
 from kitcomp.planning.flow import Request, solve, unsolved, validated
 from kitcomp.planning.lifted import Abstraction, BindError, abstraction, bind
@@ -159,10 +159,17 @@ def per_kit(request: Request, model: Compiled, ab: Abstraction | None, config: C
     return result if result.status == "solved" else (result.message, failed)
 
 
+def counted_for(model: Compiled, engine: Engine) -> Abstraction:
+    """The counted model as `engine` is given it: the counts no member can be in are left
+    without a value unless the engine needs every value stated (PlanningError when counting
+    does not apply)."""
+    return abstraction(model, "undefined-values" in engine.supports())
+
+
 def _counted(request: Request, model: Compiled) -> tuple[Abstraction | None, str]:
     """The counted model, or why it cannot be planned."""
     try:
-        ab = abstraction(model, "undefined-values" in request.engine.supports())
+        ab = counted_for(model, request.engine)
     except PlanningError as e:
         return None, str(e)
     refused = refusal(request.engine.name, request.engine.supports(), needs(ab.lifted))
