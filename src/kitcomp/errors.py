@@ -65,3 +65,11 @@ def warn(what: str, where: str | None = None) -> None:
 
 class MissingExtra(KitcompError):
     """A feature needs an optional dependency (an extra such as kitcomp[plot]) not installed."""
+
+
+def stopped_by(signum: int) -> BaseException:
+    """The exception that ends kitcomp when signal `signum` tells it to stop: KeyboardInterrupt
+    for SIGINT (Ctrl-C), else SystemExit with status 128 + the signal (SIGTERM: 143)."""
+    import signal
+
+    return KeyboardInterrupt() if signum == signal.SIGINT else SystemExit(128 + signum)

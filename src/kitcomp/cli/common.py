@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 
 import click
 
-from kitcomp.errors import KitcompError, KitcompWarning, LoadError, PlannerUnavailable
+from kitcomp.errors import KitcompError, KitcompWarning, LoadError, PlannerUnavailable, stopped_by
 
 if TYPE_CHECKING:
     from kitcomp.model.cell import Cell
@@ -168,9 +168,7 @@ def stop_on_signals() -> None:
             from kitcomp.planning.processes import stop_all
 
             stop_all(signum)
-        if signum == signal.SIGINT:
-            raise KeyboardInterrupt
-        raise SystemExit(128 + signum)
+        raise stopped_by(signum)
 
     for name in ("SIGINT", "SIGTERM", "SIGHUP"):
         number = getattr(signal, name, None)

@@ -15,6 +15,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from kitcomp.errors import stopped_by
 from kitcomp.model import PlanStep
 from kitcomp.pddl.plans import parse_plan_text
 
@@ -55,10 +56,7 @@ def stop_all(signum: int) -> None:
 
 def _refuse_if_stopped() -> None:
     if _STOPPED_BY:
-        signum = _STOPPED_BY[0]
-        if signum == signal.SIGINT:
-            raise KeyboardInterrupt
-        raise SystemExit(128 + signum)
+        raise stopped_by(_STOPPED_BY[0])
 
 
 def launch(cmd: Sequence[str], cwd: str | None = None,
