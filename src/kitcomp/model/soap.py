@@ -324,6 +324,12 @@ class Domain:
                          | {t for p in self.predicates for t in p.params}
                          | {t for f in self.functions for t in f.params})
 
+    def changed_predicates(self) -> frozenset[str]:
+        """The predicates some action's effect makes true or false; the others are static (what
+        the init states of them holds throughout)."""
+        return frozenset(e.atom.predicate for a in self.actions for e in a.effect
+                         if isinstance(e, Literal))
+
     def ancestors(self, type_name: str) -> tuple[str, ...]:
         """`type_name` and its superclasses, nearest first."""
         return self.tree.ancestors(type_name)

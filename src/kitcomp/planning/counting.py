@@ -73,8 +73,7 @@ def _why_not(model: Compiled, cls: str) -> str:
     domain, problem = model.domain, model.problem
     members = below(domain, cls)
     above = set(domain.ancestors(cls)) - members
-    changed = {e.atom.predicate for a in domain.actions for e in a.effect
-               if isinstance(e, Literal)}
+    changed = domain.changed_predicates()
     member_names = {o.name for o in problem.objects if o.type in members}
     for p in domain.predicates:
         if sum(t in members for t in p.params) > 1:
@@ -157,8 +156,7 @@ def _refuse(reasons: Sequence[str]) -> str:
 
 def local_predicates(domain: Domain, members: frozenset[str]) -> dict[str, int]:
     """Predicates over a member that some action changes -> the member's position."""
-    changed = {e.atom.predicate for a in domain.actions for e in a.effect
-               if isinstance(e, Literal)}
+    changed = domain.changed_predicates()
     return {p.name: i for p in domain.predicates if p.name in changed
             for i, t in enumerate(p.params) if t in members}
 

@@ -259,8 +259,7 @@ def _can_hold(model: Compiled, token_of: dict[str, str], local: dict[str, int],
             position = local[atom.predicate]
             other = atom.args[1 - position] if len(atom.args) == 2 else None
             can[atom.predicate].add((token_of[atom.args[position]], other))
-    changed = {e.atom.predicate for a in domain.actions for e in a.effect
-               if isinstance(e, soap.Literal)}
+    changed = domain.changed_predicates()
     static = {a for a in problem.init if a.predicate not in changed}
     candidates = _Candidates(domain, token_of, kept, local)
     adding = [(action, e.atom) for action in domain.actions for e in action.effect
@@ -291,7 +290,7 @@ class _Candidates:
 
 
 def _added(action: soap.Action, atom: soap.Atom, candidates: _Candidates,
-           static: set[soap.Atom], changed: set[str], can: CanHold
+           static: set[soap.Atom], changed: frozenset[str], can: CanHold
            ) -> set[tuple[str, str | None]] | None:
     """The (token, other) pairs `action` can add the local `atom` for, under its preconditions
     that name only the atom's parameters: over static facts as the init states them, over
