@@ -4,7 +4,6 @@ tree), and kitcomp's cache folder."""
 from __future__ import annotations
 
 import os
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -12,8 +11,9 @@ ONTOLOGY_FILES = ("kitting.owl", "soap-core.owl", "soap.owl", "fmea.owl")
 
 
 def data_dir(kind: str) -> Path:
-    """The folder of shipped `kind` files ("ontologies", "schemas", "examples" or "docs")."""
-    packaged = Path(str(resources.files("kitcomp"))) / "data" / kind
+    """The folder of shipped `kind` files ("ontologies", "schemas", "examples" or "docs"): in the
+    package's data/ where it is installed, else in the source tree."""
+    packaged = Path(__file__).resolve().parent / "data" / kind
     if packaged.is_dir():
         return packaged
     return Path(__file__).resolve().parents[2] / kind

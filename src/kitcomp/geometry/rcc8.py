@@ -32,7 +32,6 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Callable, Mapping
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from enum import IntEnum
 from types import MappingProxyType
@@ -233,6 +232,8 @@ def _run(jobs: list[_Job], work: Callable[[list[_Job]], None], entries: int) -> 
     if n <= 1:
         work(jobs)
         return
+    from concurrent.futures import ThreadPoolExecutor  # for large tables only
+
     with ThreadPoolExecutor(max_workers=n) as pool:
         for result in [pool.submit(work, jobs[w::n]) for w in range(n)]:
             result.result()

@@ -7,7 +7,6 @@ parser is used the same way.
 
 from __future__ import annotations
 
-import html
 import io
 import re
 import threading
@@ -132,6 +131,8 @@ def parse(data: bytes, syntax: str, source: str, blank_prefix: str,
 
 def _line_of(data: bytes, text: str) -> int:
     """The first line holding the literal `text` (RDF/XML or N-Triples), or 0."""
+    import html  # for messages only
+
     wanted = (f">{html.escape(text, quote=False)}<".encode(), f'"{text}"'.encode())
     for number, line in enumerate(data.split(b"\n"), start=1):
         if any(w in line for w in wanted):
@@ -181,6 +182,8 @@ def _bad_literal(error: BaseException, data: bytes) -> str | None:
     who = f"<{subjects[-1].decode(errors='replace')}>: " if subjects else ""
     prop, datatype, value = (g.decode(errors="replace") for g in found.groups())
     kind = datatype.rpartition("#")[2] or datatype
+    import html
+
     return (f"{who}{prop.rpartition(':')[2]} value {html.unescape(value)!r} is not a valid "
             f"xsd:{kind}")
 

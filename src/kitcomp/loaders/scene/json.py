@@ -12,7 +12,6 @@ naming lines of the XML file instead of JSON paths.
 
 from __future__ import annotations
 
-import difflib
 import functools
 import importlib
 import importlib.util
@@ -309,6 +308,8 @@ def _check_class(cls: str, i: int, name: str, ctx: _Ctx) -> None:
     known = ctx.known_classes
     if known is None or cls in known:
         return
+    import difflib  # for the message only
+
     close = difflib.get_close_matches(cls, sorted(known), n=1)
     hint = f" (did you mean {close[0]!r}?)" if close else ""
     raise ModelError(f"{cls!r} is not a class of the Kitting ontology{hint}",
