@@ -1,5 +1,11 @@
 """Every strategy gives the same verdict on scarce resources and goals over shared fluents:
-fewer parts than the kits need, uneven kits, a goal comparison naming a fluent all kits change."""
+fewer parts than the kits need, uneven kits, a goal comparison naming a fluent all kits change.
+
+The cells have three kits, where "auto" plans per kit: the strategy only decides how the goal is
+split (kitcomp.planning.formulations.strategy_split), so "auto" taking per-kit's split is auto
+planning as per-kit does, and only "whole" and "per-kit" are planned; a variant whose goal does
+not split soundly is planned whole by both, so it is planned once (the shared-fluent test plans
+both, and reads per-kit's note)."""
 
 from __future__ import annotations
 
@@ -9,8 +15,9 @@ from dataclasses import replace
 import pytest
 
 import kitcomp
-from kitcomp.model import Comparison, Compiled, FunctionTerm
+from kitcomp.model import Comparison, Compiled, FunctionTerm, PlanResult
 from kitcomp.planning import plan
+from kitcomp.planning.formulations import PER_KIT_FROM, strategy_split
 from kitcomp.tools.generate import spec_for, write_cell
 
 from .conftest import needs_java
@@ -54,13 +61,23 @@ def _variant(model: Compiled, rng: random.Random) -> Compiled:
         values=tuple(sorted(values.items())), goal=tuple(goal)))
 
 
+def _verdicts(model: Compiled, both: bool = False) -> dict[str, PlanResult]:
+    """The verdicts of the strategies that plan differently: whole, and per-kit where the goal
+    splits (or `both`); auto's is per-kit's (the same split)."""
+    assert KITS >= PER_KIT_FROM
+    split = strategy_split(model, "per-kit")[0]
+    assert strategy_split(model, "auto")[0] == split
+    strategies = ("whole", "per-kit") if both or split is not None else ("whole",)
+    return {s: plan(model, strategy=s, timeout=60) for s in strategies}
+
+
 @pytest.mark.slow
 @needs_java
 def test_the_shared_fluent_goal_has_one_verdict(base: Compiled) -> None:
     kits = sorted(o.name for o in base.problem.objects if o.type == "Kit")
     model = replace(base, problem=replace(base.problem, goal=(
         *base.problem.goal, _shared(base, kits[0], "part_a_tray"))))
-    verdicts = {s: plan(model, strategy=s, timeout=60) for s in ("whole", "per-kit", "auto")}
+    verdicts = _verdicts(model, both=True)
     assert {r.status for r in verdicts.values()} == {"unsolvable"}, {
         s: r.message for s, r in verdicts.items()}
     assert "per-kit: not sound, goal condition" in verdicts["per-kit"].message
@@ -71,7 +88,7 @@ def test_the_shared_fluent_goal_has_one_verdict(base: Compiled) -> None:
 @pytest.mark.parametrize("seed", range(30))
 def test_scarce_variants_have_one_verdict(base: Compiled, seed: int) -> None:
     model = _variant(base, random.Random(seed))
-    verdicts = {s: plan(model, strategy=s, timeout=60) for s in ("whole", "per-kit", "auto")}
+    verdicts = _verdicts(model)
     statuses = {r.status for r in verdicts.values()}
     assert len(statuses) == 1 and statuses <= {"solved", "unsolvable"}, {
         s: (r.status, r.message) for s, r in verdicts.items()}
