@@ -141,7 +141,8 @@ def test_a_missing_extra_is_one_clear_line(runner: CliRunner, tmp_path: Path,
 
 
 def _run(exe: Path, *args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
-    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("PYTHONPATH", "VIRTUAL_ENV", "PYTHONDONTWRITEBYTECODE")}
     return subprocess.run([str(exe), *args], cwd=cwd, capture_output=True, text=True, env=env,
                           timeout=600)
 
@@ -161,9 +162,14 @@ def _readme_wheel_lines() -> tuple[str, list[str]]:
 
 
 def _shell(line: str, bin_dir: Path, cwd: Path) -> subprocess.CompletedProcess[str]:
-    """`line` as a user pastes it into a shell whose PATH starts with the venv's bin/."""
-    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}
+    """`line` as a user pastes it into a shell whose PATH starts with the venv's bin/. pip
+    writes no bytecode as it installs (PIP_NO_COMPILE=0 is how pip's environment spells
+    --no-compile): Python writes it for what the commands import as they run, instead of pip
+    for every module of every dependency (8 s of a 20 s install here)."""
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("PYTHONPATH", "VIRTUAL_ENV", "PYTHONDONTWRITEBYTECODE")}
     env["PATH"] = f"{bin_dir}{os.pathsep}{env.get('PATH', '')}"
+    env["PIP_NO_COMPILE"] = "0"
     return subprocess.run(["bash", "-c", line], cwd=cwd, capture_output=True, text=True,
                           env=env, timeout=900)
 
