@@ -227,13 +227,13 @@ class Semantics:
 
     def applies(self, state: State, g: GroundStep) -> bool:
         """Whether `g` applies in `state` (its precondition holds and its numeric effects can
-        be made); stops at the first condition that fails."""
-        b = g.binding
-        for c in g.action.precondition:
+        be made); stops at the first condition that fails. A search asks this of one ground step
+        in many states: its ground precondition is made once (GroundStep keeps it)."""
+        for c in g.precondition:
             if isinstance(c, soap.Literal):
-                if state.holds(ground_atom(c.atom, b)) != c.positive:
+                if state.holds(c.atom) != c.positive:
                     return False
-            elif not state.satisfies(ground_condition(c, b)):
+            elif not state.satisfies(c):
                 return False
         return not isinstance(_updates(state, g), Inapplicable)
 
@@ -254,14 +254,11 @@ class Semantics:
         """The state `g`'s effects make of `state`, its precondition not checked: `keep`
         selects the literal effects made (default all); `numeric=False` leaves the values.
         ModelError when a numeric effect cannot be made (see `applies`, `refusal`)."""
-        b = g.binding
         deleted: list[soap.Atom] = []
         added: list[soap.Atom] = []
-        for e in g.action.effect:
-            if isinstance(e, soap.Literal):
-                atom = ground_atom(e.atom, b)
-                if keep is None or keep(atom):
-                    (added if e.positive else deleted).append(atom)
+        for e in g.effect:
+            if isinstance(e, soap.Literal) and (keep is None or keep(e.atom)):
+                (added if e.positive else deleted).append(e.atom)
         values: dict[soap.FunctionTerm, Number | None] = {}
         if numeric:
             updates = _updates(state, g)
@@ -283,22 +280,21 @@ def _updates(state: State, g: GroundStep) -> dict[soap.FunctionTerm, Number | No
     """The values `g`'s numeric effects give, computed from `state`; or why they cannot."""
     new: dict[soap.FunctionTerm, Number | None] = {}
     assigned: set[soap.FunctionTerm] = set()
-    for e in g.action.effect:
+    for e in g.effect:
         if not isinstance(e, soap.NumericEffect):
             continue
-        term = ground_term(e.term, g.binding)
+        term = e.term
         if e.update == "assign":
             if term in new and (term not in assigned or new[term] != e.value):
-                return Inapplicable(Refusal.CONFLICT, g.step, effect=ground_update(e, g.binding))
+                return Inapplicable(Refusal.CONFLICT, g.step, effect=e)
             assigned.add(term)
             new[term] = e.value
             continue
         if term in assigned:
-            return Inapplicable(Refusal.CONFLICT, g.step, effect=ground_update(e, g.binding))
+            return Inapplicable(Refusal.CONFLICT, g.step, effect=e)
         old = new[term] if term in new else state.value(term)
         if old is None:
-            return Inapplicable(Refusal.UNDEFINED_VALUE, g.step,
-                                effect=ground_update(e, g.binding))
+            return Inapplicable(Refusal.UNDEFINED_VALUE, g.step, effect=e)
         new[term] = old + e.value if e.update == "increase" else old - e.value
     return new
 

@@ -51,18 +51,21 @@ class _Facts:
                ) -> tuple[dict[Atom, bool], dict[FunctionTerm, Number | None]]:
         """Make the changes (an atom true or false, a value set or undefined: None); what undoes
         them."""
-        undo_atoms = {a: a in self.atoms for a in atoms}
-        undo_values = {t: self.values.get(t) for t in values}
-        for atom, true in atoms.items():
+        have, known = self.atoms, self.values
+        undo_atoms: dict[Atom, bool] = {}
+        for atom, true in atoms.items():  # each atom once: its old truth, then the new one
+            undo_atoms[atom] = atom in have
             if true:
-                self.atoms.add(atom)
+                have.add(atom)
             else:
-                self.atoms.discard(atom)
+                have.discard(atom)
+        undo_values: dict[FunctionTerm, Number | None] = {}
         for term, value in values.items():
+            undo_values[term] = known.get(term)
             if value is None:
-                self.values.pop(term, None)
+                known.pop(term, None)
             else:
-                self.values[term] = value
+                known[term] = value
         return undo_atoms, undo_values
 
 
