@@ -41,15 +41,17 @@ demo: install check-java
 
 # check-java first: without Java 17 the planning tests would skip and the run look green.
 # The tests run on every core (pytest-xdist), the ones marked slow first (tests/conftest.py),
-# handed out two at a time so that no core is left with a queue of long ones at the end;
+# in that order (--no-loadscope-reorder), a core given more when it has two or fewer left, so
+# that no core is left with a queue of long ones at the end; the tests of a module that marks
+# itself xdist_group (costly module fixtures) go to one core, which makes each fixture once;
 # test-fast leaves out those marked slow. Bytecode is written even where the environment says
 # not to (PYTHONDONTWRITEBYTECODE), so that a second run does not rewrite every test module's
 # asserts again (about 3 s on each core).
 test: install check-java
-	PYTHONDONTWRITEBYTECODE= $(BIN)/python -m pytest -n auto --maxschedchunk 2
+	PYTHONDONTWRITEBYTECODE= $(BIN)/python -m pytest -n auto --dist loadgroup --no-loadscope-reorder
 
 test-fast: install check-java
-	PYTHONDONTWRITEBYTECODE= $(BIN)/python -m pytest -n auto --maxschedchunk 2 -m "not slow"
+	PYTHONDONTWRITEBYTECODE= $(BIN)/python -m pytest -n auto --dist loadgroup --no-loadscope-reorder -m "not slow"
 
 # The property test of damaged input with FUZZ_EXAMPLES random examples per file (the suite
 # draws a few fixed ones).

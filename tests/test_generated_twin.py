@@ -18,6 +18,10 @@ from kitcomp.loaders.crcl import read_program
 
 from .conftest import JAVA_MISSING
 
+#: Its tests share costly module fixtures: they run on one core, so each fixture is made
+#: once (make test: --dist loadgroup).
+pytestmark = pytest.mark.xdist_group(__name__)
+
 #: Two kits of 25 parts of four types: a 5 x 5 grid of slots, one in the middle of the kit tray
 #: (a kit's origin), as in the 100-part order of benchmarks/twin.py.
 ORDER = ("--parts-types", "4", "--parts-per-kit", "25", "--kits", "2")

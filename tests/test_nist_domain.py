@@ -19,6 +19,10 @@ from kitcomp.pddl.names import Names
 from .conftest import ROOT
 from .refusals import invoke, nothing_in, refusal
 
+#: Its tests share costly module fixtures: they run on one core, so each fixture is made
+#: once (make test: --dist loadgroup).
+pytestmark = pytest.mark.xdist_group(__name__)
+
 NIST = ROOT / "tests" / "data" / "nist"
 SOAP_FILES = [NIST / "soapClasses.owl", NIST / "soapInstances.owl",
               NIST / "kittingWorkstationClasses.owl"]

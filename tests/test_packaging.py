@@ -20,6 +20,10 @@ from kitcomp.cli import main
 
 from .conftest import EXAMPLE, ROOT
 
+#: Its tests share costly module fixtures: they run on one core, so each fixture is made
+#: once (make test: --dist loadgroup).
+pytestmark = pytest.mark.xdist_group(__name__)
+
 
 @pytest.fixture(scope="module")
 def wheel(tmp_path_factory: pytest.TempPathFactory) -> Path:

@@ -39,6 +39,10 @@ from kitcomp.perception.evaluate import Evaluator
 
 from .conftest import EXAMPLE, JAVA_MISSING, ROOT
 
+#: Its tests share costly module fixtures: they run on one core, so each fixture is made
+#: once (make test: --dist loadgroup).
+pytestmark = pytest.mark.xdist_group(__name__)
+
 SCENE = EXAMPLE / "scenes" / "00-initial.json"
 #: The seed's plan of the cell, for a machine without Java (the physics never skips).
 SHIPPED_PLAN = ROOT / "tests" / "data" / "a2b2c1-plan.txt"

@@ -19,9 +19,12 @@ from kitcomp.cli import main
 
 from .conftest import JAVA_MISSING, needs_java
 
-# not imported here: MuJoCo picks its OpenGL back end when first imported (kitcomp picks EGL)
-pytestmark = pytest.mark.skipif(importlib.util.find_spec("mujoco") is None,
-                                reason="the physics twin needs the sim extra (kitcomp[sim])")
+# not imported here: MuJoCo picks its OpenGL back end when first imported (kitcomp picks EGL);
+# the tests share costly module fixtures: they run on one core, so each fixture is made once
+# (make test: --dist loadgroup)
+pytestmark = [pytest.mark.skipif(importlib.util.find_spec("mujoco") is None,
+                                 reason="the physics twin needs the sim extra (kitcomp[sim])"),
+              pytest.mark.xdist_group(__name__)]
 
 PNG = b"\x89PNG\r\n\x1a\n"
 

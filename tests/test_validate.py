@@ -28,6 +28,10 @@ from kitcomp.planning.validate import check, check_pddl, validate
 from kitcomp.tools.generate import spec_for, write_cell
 from tests.conftest import JAVA_MISSING
 
+#: Its tests share costly module fixtures: they run on one core, so each fixture is made
+#: once (make test: --dist loadgroup).
+pytestmark = pytest.mark.xdist_group(__name__)
+
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "a2b2c1"
 NIST = Path(__file__).resolve().parent / "data" / "nist"  # NIST's files, copied (README there)
 
