@@ -17,9 +17,11 @@ from kitcomp.loaders.graph import Lit, Triple
 #: The syntaxes whose triples are kept (as detected in the file, before any conversion).
 KEPT_SYNTAXES = frozenset({"rdfxml", "owlxml", "ntriples"})
 _FORMAT = "triples-1"
-#: kitcomp's modules and the libraries whose code decides a file's triples.
+#: kitcomp's modules and the libraries whose code decides a file's triples, and the checks the
+#: text passed before it was parsed (a kept text is not checked again).
 _CODE = (("kept.py", "loaders/kept.py", "loaders/registry.py", "loaders/owlready.py",
-          "loaders/horned.py", "loaders/graph.py"),
+          "loaders/horned.py", "loaders/graph.py", "loaders/sniff.py", "loaders/depth.py",
+          "loaders/turtle.py"),
          ("owlready2", "owlready2_optimized", "pyhornedowl"))
 
 

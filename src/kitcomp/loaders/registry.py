@@ -39,6 +39,11 @@ def read_graph(path: Path, blank_prefix: str = "b") -> Graph:
         from kitcomp.loaders.nist.xml import read_soap_xml
 
         return read_soap_xml(data, path, blank_prefix)
+    from kitcomp.loaders import kept
+
+    found = kept.kept(data, syntax, blank_prefix)
+    if found is not None:  # only the triples of a text that passed the checks below are kept
+        return Graph(found, source)
     if syntax in ("rdfxml", "owlxml"):
         check_xml_safety(data, path)
     check_depth(data, syntax, path)
@@ -46,11 +51,6 @@ def read_graph(path: Path, blank_prefix: str = "b") -> Graph:
         from kitcomp.loaders.turtle import check_ntriples
 
         check_ntriples(data, source)
-    from kitcomp.loaders import kept
-
-    found = kept.kept(data, syntax, blank_prefix)
-    if found is not None:
-        return Graph(found, source)
     triples = _parse(data, syntax, source, blank_prefix)
     kept.keep(data, syntax, blank_prefix, triples)
     return Graph(triples, source)
