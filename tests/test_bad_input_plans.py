@@ -121,6 +121,33 @@ def test_resume_refuses_another_plan_unless_restart(stopped: tuple[Path, Path],
     assert len(docs[0]["plan"]) == 20  # a new run of the new plan, not the old one resumed
 
 
+def test_a_refused_resume_or_plan_starts_no_planner(stopped: tuple[Path, Path], tmp_path: Path,
+                                                   monkeypatch: pytest.MonkeyPatch) -> None:
+    """The plan and the stored run are checked before the re-planner (a planning session, whose
+    JVM takes about 0.1 s of a core to start) is made: a refused run starts no planner."""
+    from kitcomp.planning import session
+
+    made: list[object] = []
+
+    class Counted(session.Session):
+        def __init__(self, *args: object, **kwargs: object) -> None:
+            made.append(self)
+            super().__init__(*args, **kwargs)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(session, "Session", Counted)
+    scenes, out = stopped
+    other = _plan(tmp_path, "".join(PLAN.read_text(encoding="utf-8").splitlines(
+        keepends=True)[:20]))
+    (tmp_path / "bad").mkdir()
+    bad = _plan(tmp_path / "bad", "1 (put-part robot_1 nothing kit_a2b2c1)\n")
+    assert _resume(scenes, out, "--plan", other).exit_code == 2
+    assert invoke(["monitor", EXAMPLE, "--scenes", scenes, "--plan", bad, "-o",
+                   tmp_path / "new"]).exit_code == 2
+    assert made == []
+    assert _resume(scenes, out, "--plan", PLAN).exit_code == 1  # accepted: it has its planner
+    assert len(made) == 1
+
+
 def test_resume_without_a_stored_run_says_so(tmp_path: Path) -> None:
     out = tmp_path / "out"
     refused(_resume(RUN, out), out / "world.sqlite", None, ("no run to resume",))

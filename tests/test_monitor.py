@@ -125,7 +125,7 @@ def test_a_run_that_reaches_the_step_limit_stops_and_resumes(tmp_path: Path) -> 
     """The step limit is a stop (resumable), not the end of the plan: the run is "failed", not
     "goal-not-reached"; its report still lists the goal's conditions (they do not hold yet)."""
     from kitcomp import load_cell
-    from kitcomp.execution.monitor import Snapshots, resume_run, start_run
+    from kitcomp.execution.monitor import Snapshots, resumable, resume_run, start_run
     from kitcomp.execution.store import Store
     from kitcomp.loaders.plan import read_cell_plan
     from kitcomp.loaders.scene import read_scene
@@ -149,8 +149,9 @@ def test_a_run_that_reaches_the_step_limit_stops_and_resumes(tmp_path: Path) -> 
     assert kit["holds"] is False
     assert any(g["condition"].startswith("(= (quantity-kit") and g["holds"] is False
                for g in goal)
-    again = resume_run(model, knowledge, no_planner, snapshots,
-                       Store.open(tmp_path / "world.sqlite"), None, max_steps=2)
+    store = Store.open(tmp_path / "world.sqlite")
+    again = resume_run(model, knowledge, no_planner, snapshots, store,
+                       resumable(model, store, None), max_steps=2)
     assert [r.step for r in again.steps] == list(steps[:4])
 
 

@@ -253,9 +253,10 @@ def monitor_command(paths: tuple[Path, ...], init: Path | None, goal: Path | Non
     """
     import json
 
-    from kitcomp.execution.monitor import resume_run, start_run
+    from kitcomp.execution.monitor import resumable, resume_run, start_run
     from kitcomp.execution.store import Store
     from kitcomp.fileio import ensure_folder, write_texts
+    from kitcomp.loaders.plan import read_cell_plan
 
     if (scenes_dir is None) == (twin is None):
         raise KitcompError("give --scenes DIR (a folder of snapshots) or --twin (the digital "
@@ -281,15 +282,16 @@ def monitor_command(paths: tuple[Path, ...], init: Path | None, goal: Path | Non
     scenes = Programs(cell, physics or _scenes(cell, files, simulate),
                       len(stored.last().plans) if stored is not None and physics else 0)
     classes = knowledge.class_names()
-    planner = planner_for("enhsp", None, timeout, again=True)  # re-plans start no process
+    # the whole plan and the stored run are checked before the re-planner's process starts
+    given = list(read_cell_plan(plan_file, model)) if plan_file is not None else None
+    saved = resumable(model, stored, given, str(plan_file)) if stored is not None else None
+    planner = planner_for("enhsp", None, timeout, again=True)
     with progress_shown() as progress:
-        if stored is not None:
-            given = load_plan(plan_file, model, planner) if plan_file is not None else None
+        if stored is not None and saved is not None:
             store = stored
-            report = resume_run(model, knowledge, planner, scenes, store, given,
-                                str(plan_file), progress)
+            report = resume_run(model, knowledge, planner, scenes, store, saved, progress)
         else:
-            steps = load_plan(plan_file, model, planner)  # the whole plan, checked first
+            steps = given if given is not None else load_plan(None, model, planner)
             store = Store.create(ensure_folder(out) / "world.sqlite")
             report = start_run(model, knowledge, planner, scenes, store, steps, progress)
     table = report_table(report)

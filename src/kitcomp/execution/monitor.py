@@ -343,11 +343,11 @@ def start_run(model: Compiled, knowledge: Knowledge, planner: Planner, snapshots
     return monitor.run(steps, snapshots.first(), initial_state(model))
 
 
-def resume_run(model: Compiled, knowledge: Knowledge, planner: Planner, snapshots: Scenes,
-               store: Store, given: Sequence[PlanStep] | None, given_source: str = "",
-               progress: Progress = silent, *, max_steps: int = MAX_STEPS) -> Report:
-    """Go on with the run kept in `store`. `given`: the plan the user named again, which must
-    be the stored run's first plan (read from `given_source`)."""
+def resumable(model: Compiled, store: Store, given: Sequence[PlanStep] | None,
+              given_source: str = "") -> Checkpoint:
+    """The checkpoint of the run kept in `store`, checked to be one of this cell that is not
+    over; `given`: the plan the user named again, which must be the stored run's first plan
+    (read from `given_source`)."""
     saved = store.last()
     _check_stored(model, saved, str(store.path))
     if saved.scene < 0:
@@ -359,6 +359,13 @@ def resume_run(model: Compiled, knowledge: Knowledge, planner: Planner, snapshot
             min(len(given), len(saved.plans[0])) + 1)
         raise KitcompError(f"not the plan of the stored run (they differ at step {differ}); "
                            "give --restart to start over with this plan", given_source)
+    return saved
+
+
+def resume_run(model: Compiled, knowledge: Knowledge, planner: Planner, snapshots: Scenes,
+               store: Store, saved: Checkpoint, progress: Progress = silent, *,
+               max_steps: int = MAX_STEPS) -> Report:
+    """Go on with the run kept in `store` from its checkpoint `saved` (see `resumable`)."""
     monitor = Monitor(model, knowledge, planner, snapshots, store, max_steps, progress)
     monitor.report.plans = saved.plans
     monitor.report.status, monitor.report.message = "waiting", ""
