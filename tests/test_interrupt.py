@@ -37,6 +37,13 @@ def _java_children(mark: str, kitcomp: int) -> list[int]:
 
 
 @needs_java
+def _interruptible() -> None:
+    """In the child, before it runs: SIGINT as a terminal's Ctrl-C finds it. A runner that
+    starts the tests in the background (`make test &` in a script) leaves SIGINT ignored, which
+    every child inherits and kitcomp rightly leaves as it is."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 @pytest.mark.slow
 @pytest.mark.skipif(not Path("/proc/self/environ").is_file(), reason="needs Linux's /proc")
 @pytest.mark.parametrize("stop", [signal.SIGTERM, signal.SIGINT])
@@ -48,7 +55,8 @@ def test_stopping_kitcomp_stops_its_planner(stop: signal.Signals, tmp_path: Path
     kitcomp = Path(sys.executable).with_name("kitcomp")
     proc = subprocess.Popen([str(kitcomp), "plan", str(cell), "--formulation", "faithful",
                              "--strategy", "whole", "-q"], env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            preexec_fn=_interruptible)
     deadline = time.monotonic() + 120
     while not _java_children(mark, proc.pid) and time.monotonic() < deadline:
         assert proc.poll() is None, proc.communicate()
@@ -101,7 +109,7 @@ except (KeyboardInterrupt, SystemExit) as e:
 def test_a_planner_is_killed_even_where_a_library_swallows_the_interrupt(
         stop: signal.Signals) -> None:
     proc = subprocess.Popen([sys.executable, "-c", _SWALLOWING], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True, preexec_fn=_interruptible)
     assert proc.stdout is not None
     assert proc.stdout.readline().strip() == "started"
     proc.send_signal(stop)

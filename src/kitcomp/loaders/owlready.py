@@ -182,7 +182,7 @@ def _bad_literal(error: BaseException, data: bytes) -> str | None:
     who = f"<{subjects[-1].decode(errors='replace')}>: " if subjects else ""
     prop, datatype, value = (g.decode(errors="replace") for g in found.groups())
     kind = datatype.rpartition("#")[2] or datatype
-    import html
+    import html  # for messages only
 
     return (f"{who}{prop.rpartition(':')[2]} value {html.unescape(value)!r} is not a valid "
             f"xsd:{kind}")
