@@ -36,7 +36,6 @@ def _java_children(mark: str, kitcomp: int) -> list[int]:
     return [p for p in _marked(mark) if p != kitcomp]
 
 
-@needs_java
 def _interruptible() -> None:
     """In the child, before it runs: SIGINT as a terminal's Ctrl-C finds it. A runner that
     starts the tests in the background (`make test &` in a script) leaves SIGINT ignored, which
@@ -44,6 +43,7 @@ def _interruptible() -> None:
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
+@needs_java
 @pytest.mark.slow
 @pytest.mark.skipif(not Path("/proc/self/environ").is_file(), reason="needs Linux's /proc")
 @pytest.mark.parametrize("stop", [signal.SIGTERM, signal.SIGINT])
