@@ -164,10 +164,13 @@ class GroundStep:
     def literals(self, phase: str) -> list[tuple[soap.Literal, bool]]:
         """The ground literals of the precondition (phase "pre") or the effect ("post"), each
         with whether the ontology marks it as bookkeeping no snapshot can show."""
-        items = self.action.precondition if phase == "pre" else self.action.effect
+        items: tuple[soap.Condition | soap.EffectItem, ...]
+        ground: tuple[soap.Condition | soap.EffectItem, ...]
+        items, ground = (self.action.precondition, self.precondition) if phase == "pre" else \
+            (self.action.effect, self.effect)
         hidden = set(self.action.unobservable)
-        return [(soap.Literal(ground_atom(i.atom, self.binding), i.positive), i in hidden)
-                for i in items if isinstance(i, soap.Literal)]
+        return [(g, i in hidden) for i, g in zip(items, ground, strict=True)
+                if isinstance(g, soap.Literal)]
 
 
 # ------------------------------------------------------------------------------------ semantics
