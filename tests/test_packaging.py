@@ -144,9 +144,15 @@ def test_a_missing_extra_is_one_clear_line(runner: CliRunner, tmp_path: Path,
     assert not png.exists()
 
 
+def _user_env() -> dict[str, str]:
+    """The environment without what points at this clone's environment (or keeps Python from
+    writing the installed modules' bytecode)."""
+    return {k: v for k, v in os.environ.items()
+            if k not in ("PYTHONPATH", "VIRTUAL_ENV", "PYTHONDONTWRITEBYTECODE")}
+
+
 def _run(exe: Path, *args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
-    env = {k: v for k, v in os.environ.items()
-           if k not in ("PYTHONPATH", "VIRTUAL_ENV", "PYTHONDONTWRITEBYTECODE")}
+    env = _user_env()
     return subprocess.run([str(exe), *args], cwd=cwd, capture_output=True, text=True, env=env,
                           timeout=600)
 
@@ -170,8 +176,7 @@ def _shell(line: str, bin_dir: Path, cwd: Path) -> subprocess.CompletedProcess[s
     writes no bytecode as it installs (PIP_NO_COMPILE=0 is how pip's environment spells
     --no-compile): Python writes it for what the commands import as they run, instead of pip
     for every module of every dependency (8 s of a 20 s install here)."""
-    env = {k: v for k, v in os.environ.items()
-           if k not in ("PYTHONPATH", "VIRTUAL_ENV", "PYTHONDONTWRITEBYTECODE")}
+    env = _user_env()
     env["PATH"] = f"{bin_dir}{os.pathsep}{env.get('PATH', '')}"
     env["PIP_NO_COMPILE"] = "0"
     return subprocess.run(["bash", "-c", line], cwd=cwd, capture_output=True, text=True,
